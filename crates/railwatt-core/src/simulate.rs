@@ -65,8 +65,8 @@ pub fn simulate_recorded(model: &Model, traj: &Trajectory, record: bool) -> Resu
     if n == 0 {
         return Err(Error::spec("profile", "time_s", "a profile needs at least 2 samples"));
     }
-    // without recording every step writes its signals into one row that is dropped at the end
-    let rows = if record { n } else { 1 };
+    // without recording the columns stay empty (their names are dropped at the end)
+    let rows = if record { n } else { 0 };
     let veh = &model.vehicle;
     let ch = &model.chain;
     let mut cols = Columns::default();
@@ -235,33 +235,6 @@ pub fn simulate_recorded(model: &Model, traj: &Trajectory, record: bool) -> Resu
         let p_w = f_w * vm;
 
         let c = &mut cols.data;
-        let w = if record { i } else { 0 };
-        if record {
-            c[c_time][w] = traj.time_s[i];
-            c[c_dt][w] = dt;
-            c[c_pos][w] = traj.position_m[i];
-            c[c_ds][w] = ds;
-            c[c_v0][w] = v0 * 3.6;
-            c[c_v1][w] = v1 * 3.6;
-            c[c_vm][w] = vm * 3.6;
-            c[c_acc][w] = a;
-            c[c_grad][w] = grad;
-            c[c_rad][w] = radius;
-            c[c_tun][w] = tunnel as u8 as f64;
-            c[c_neu][w] = neutral as u8 as f64;
-            c[c_fw][w] = f_w * 1e-3;
-            c[c_fin][w] = f_in * 1e-3;
-            c[c_fres][w] = f_res * 1e-3;
-            c[c_fgrad][w] = f_grad * 1e-3;
-            c[c_fcur][w] = f_cur * 1e-3;
-            c[c_fed][w] = f_ed * 1e-3;
-            c[c_ffr][w] = f_fr * 1e-3;
-            c[c_ftmax][w] = f_tmax * 1e-3;
-            c[c_fbmax][w] = f_bmax * 1e-3;
-            c[c_pw][w] = p_w * 1e-3;
-            c[c_ped][w] = p_ed * 1e-3;
-            c[c_pfr][w] = f_fr * vm * 1e-3;
-        }
         let adh = if f_ed >= 0.0 {
             if g_adh_t > 0.0 { f_ed / g_adh_t } else { 0.0 }
         } else if g_adh_b > 0.0 {
@@ -269,46 +242,83 @@ pub fn simulate_recorded(model: &Model, traj: &Trajectory, record: bool) -> Resu
         } else {
             0.0
         };
-        if record {
-            c[c_adh][w] = adh;
-            let w_mot = vm * ch.motor_rad_s_per_mps;
-            c[c_rpm][w] = w_mot * 30.0 / std::f64::consts::PI;
-            c[c_torque][w] = if w_mot > 0.0 { st.p_in[ch.motor] / w_mot } else { 0.0 };
-        }
-        let mut aux_now = 0.0;
-        for nc in &node_cols {
-            let k = nc.node;
-            if record {
-                c[nc.p_in][w] = st.p_in[k] * 1e-3;
-                c[nc.p_out][w] = st.p_out[k] * 1e-3;
-            }
-            if let Some(l) = nc.loss {
-                let loss = st.p_out[k] - st.p_in[k];
-                c[l][w] = loss * 1e-3;
-                loss_j[k] += loss * dt;
-            }
-            if let NodeModel::Load { .. } = &ch.nodes[k].model {
-                aux_now += st.p_out[k];
-            }
-        }
         let cool = if ch.cooling_load.is_some() { st.cooling_w } else { 0.0 };
-        c[c_cool][w] = cool * 1e-3;
-        c[c_aux][w] = aux_now * 1e-3;
-        c[c_rheo][w] = st.rheostat_w * 1e-3;
         let p_pant = st.p_out[ch.pantograph];
-        c[c_pant][w] = p_pant * 1e-3;
-        c[c_uns][w] = st.unserved_w * 1e-3;
-        c[c_elec][w] = traj.electrified[i] as u8 as f64;
+        for nc in &node_cols {
+            if nc.loss.is_some() {
+                loss_j[nc.node] += (st.p_out[nc.node] - st.p_in[nc.node]) * dt;
+            }
+        }
+        if record {
+            c[c_time][i] = traj.time_s[i];
+            c[c_dt][i] = dt;
+            c[c_pos][i] = traj.position_m[i];
+            c[c_ds][i] = ds;
+            c[c_v0][i] = v0 * 3.6;
+            c[c_v1][i] = v1 * 3.6;
+            c[c_vm][i] = vm * 3.6;
+            c[c_acc][i] = a;
+            c[c_grad][i] = grad;
+            c[c_rad][i] = radius;
+            c[c_tun][i] = tunnel as u8 as f64;
+            c[c_neu][i] = neutral as u8 as f64;
+            c[c_fw][i] = f_w * 1e-3;
+            c[c_fin][i] = f_in * 1e-3;
+            c[c_fres][i] = f_res * 1e-3;
+            c[c_fgrad][i] = f_grad * 1e-3;
+            c[c_fcur][i] = f_cur * 1e-3;
+            c[c_fed][i] = f_ed * 1e-3;
+            c[c_ffr][i] = f_fr * 1e-3;
+            c[c_ftmax][i] = f_tmax * 1e-3;
+            c[c_fbmax][i] = f_bmax * 1e-3;
+            c[c_pw][i] = p_w * 1e-3;
+            c[c_ped][i] = p_ed * 1e-3;
+            c[c_pfr][i] = f_fr * vm * 1e-3;
+            c[c_adh][i] = adh;
+            let w_mot = vm * ch.motor_rad_s_per_mps;
+            c[c_rpm][i] = w_mot * 30.0 / std::f64::consts::PI;
+            c[c_torque][i] = if w_mot > 0.0 { st.p_in[ch.motor] / w_mot } else { 0.0 };
+            let mut aux_now = 0.0;
+            for nc in &node_cols {
+                let k = nc.node;
+                c[nc.p_in][i] = st.p_in[k] * 1e-3;
+                c[nc.p_out][i] = st.p_out[k] * 1e-3;
+                if let Some(l) = nc.loss {
+                    c[l][i] = (st.p_out[k] - st.p_in[k]) * 1e-3;
+                }
+                if let NodeModel::Load { .. } = &ch.nodes[k].model {
+                    aux_now += st.p_out[k];
+                }
+            }
+            c[c_cool][i] = cool * 1e-3;
+            c[c_aux][i] = aux_now * 1e-3;
+            c[c_rheo][i] = st.rheostat_w * 1e-3;
+            c[c_pant][i] = p_pant * 1e-3;
+            c[c_uns][i] = st.unserved_w * 1e-3;
+            c[c_elec][i] = traj.electrified[i] as u8 as f64;
+            match &ch.traction {
+                Some(tg) => {
+                    c[c_active][i] = st.split.k as f64 * tg.motors_per_group;
+                    for (g, &col) in c_groups.iter().enumerate() {
+                        c[col][i] = st.split.group_power(g as u32) * 1e-3;
+                    }
+                }
+                None => c[c_active][i] = ch.motors(),
+            }
+        }
         for (u, sc) in s_cols.iter().enumerate() {
             let o = &st.storage_out[u];
             let p_t = st.p_out[ch.storages[u].node];
-            c[sc.power][w] = p_t * 1e-3;
-            c[sc.voltage][w] = o.voltage_v;
-            c[sc.current][w] = o.current_a;
-            c[sc.soc][w] = ch.storages[u].model.soc(&o.next);
-            c[sc.soc_wh][w] = ch.storages[u].model.soc_wh(&o.next);
-            c[sc.limit][w] = o.limit as u8 as f64;
-            c[sc.loss][w] = o.loss_w * 1e-3;
+            let soc = ch.storages[u].model.soc(&o.next);
+            if record {
+                c[sc.power][i] = p_t * 1e-3;
+                c[sc.voltage][i] = o.voltage_v;
+                c[sc.current][i] = o.current_a;
+                c[sc.soc][i] = soc;
+                c[sc.soc_wh][i] = ch.storages[u].model.soc_wh(&o.next);
+                c[sc.limit][i] = o.limit as u8 as f64;
+                c[sc.loss][i] = o.loss_w * 1e-3;
+            }
             e_st_term += p_t * dt;
             if p_t > 0.0 {
                 e_st_ch += p_t * dt;
@@ -318,7 +328,7 @@ pub fn simulate_recorded(model: &Model, traj: &Trajectory, record: bool) -> Resu
             e_st_loss += o.loss_w * dt;
             e_st_stored += o.stored_j;
             if u == 0 {
-                soc_min = soc_min.min(c[sc.soc][w]);
+                soc_min = soc_min.min(soc);
             }
         }
         ch.commit_storage(&mut st);
@@ -331,20 +341,7 @@ pub fn simulate_recorded(model: &Model, traj: &Trajectory, record: bool) -> Resu
         }
         let trac_loss: f64 = traction_nodes.iter().map(|&k| st.p_out[k] - st.p_in[k]).sum();
         e_trac_loss += trac_loss * dt;
-        match &ch.traction {
-            Some(tg) => {
-                c[c_active][w] = st.split.k as f64 * tg.motors_per_group;
-                for (g, &col) in c_groups.iter().enumerate() {
-                    c[col][w] = st.split.group_power(g as u32) * 1e-3;
-                }
-                e_trac_loss_all_on += st.traction_loss_all_on_w * dt;
-            }
-            None => {
-                c[c_active][w] = ch.motors();
-                e_trac_loss_all_on += trac_loss * dt;
-            }
-        }
-
+        e_trac_loss_all_on += if ch.traction.is_some() { st.traction_loss_all_on_w } else { trac_loss } * dt;
         e_cool += cool * dt;
         e_aux_base += p_aux_base * dt;
         e_obb += p_obb * dt;

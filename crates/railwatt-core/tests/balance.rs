@@ -107,3 +107,37 @@ fn results_are_deterministic() {
         assert!(x.iter().zip(y).all(|(p, q)| p.to_bits() == q.to_bits()));
     }
 }
+
+/// A step with the inputs of the one before reuses its solution: the same results, to the bit, as
+/// solving every step, on every library train (with its own topology), with and without load
+/// distribution, through a neutral section, with the auxiliaries at the transformer.
+#[test]
+fn repeated_steps_reuse_their_solution_to_the_bit() {
+    let mut prof = example_profile();
+    // a neutral section over a cruise and the dwell after it
+    prof.neutral_section = Some(prof.time_s.iter().map(|&t| (1500.0..1900.0).contains(&t)).collect());
+    let mut cases = Vec::new();
+    for name in ["regional_emu_15kv", "regional_emu_15kv_etransformer", "battery_emu_15kv", "freight_traxx_15kv", "high_speed_25kv", "intercity_1500v", "metro_750v", "tram_dlc_750v"] {
+        let t = train(name);
+        let topo = topology(t.topology.as_deref().unwrap_or("T01"));
+        cases.push((t, topo));
+    }
+    cases.push((train("regional_emu_15kv"), t01_aux_at_transformer()));
+    for (t, topo) in &cases {
+        for load_distribution in [false, true] {
+            let o = SimulationOptions { load_distribution, season: Season::Winter, ..Default::default() };
+            let model = railwatt_core::Model::compile(t, topo, &o).unwrap();
+            let mut every = model.clone();
+            every.chain.reuse_repeated_steps = false;
+            let a = railwatt_core::simulate_profile(&model, &prof, &o).unwrap();
+            let b = railwatt_core::simulate_profile(&every, &prof, &o).unwrap();
+            assert_eq!(a.columns.names, b.columns.names);
+            for ((name, x), y) in a.columns.names.iter().zip(&a.columns.data).zip(&b.columns.data) {
+                let same = x.iter().zip(y).all(|(p, q)| p.to_bits() == q.to_bits());
+                assert!(same, "{} on {}: column {name} differs", t.name, topo.name);
+            }
+            let (sa, sb) = (serde_json::to_string(&a.summary).unwrap(), serde_json::to_string(&b.summary).unwrap());
+            assert_eq!(sa, sb, "{} on {}: summaries differ", t.name, topo.name);
+        }
+    }
+}

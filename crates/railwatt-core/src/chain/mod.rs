@@ -111,6 +111,9 @@ pub struct Chain {
     /// Storage units in order of priority, and the control of eqs. 44-49.
     pub storage_order: Vec<usize>,
     pub storage_control: crate::spec::StorageControl,
+    /// A step with the same inputs as the last one keeps its solution where solving it again
+    /// would give the same (see [`Chain::solve_limited`]); off only to check that claim.
+    pub reuse_repeated_steps: bool,
 }
 
 impl Chain {

@@ -27,6 +27,11 @@ pub struct State {
     pub iterations: u32,
     /// Whether the cooling loop met its tolerance in the last solve.
     pub converged: bool,
+    /// Fixed-point residual `F(c) - c` of the last pass, W.
+    cooling_residual: f64,
+    /// Inputs (bits of `p_ed`, `w_pu`, `dt`; `neutral`) of the last step that [`Chain::solve_limited`]
+    /// solved without reducing the braking; cleared by every other solve.
+    solved: Option<(u64, u64, u64, bool)>,
     /// The split between traction groups (with load distribution or switch-off).
     pub split: Split,
     /// Motor + inverter losses the same step would have with all groups on, W.
@@ -45,6 +50,12 @@ const COOL_TOL_ABS: f64 = 1e-6;
 const COOL_TOL_REL: f64 = 1e-9;
 const COOL_MAX_ITER: u32 = 60;
 
+/// The cooling loop's tolerance for a solve at `p_ed` started from the cooling demand `c0`.
+#[inline(always)]
+fn cooling_tolerance(p_ed: f64, c0: f64) -> f64 {
+    COOL_TOL_ABS + COOL_TOL_REL * (p_ed.abs() + c0)
+}
+
 /// The DC link could not absorb the regenerated power at this electrodynamic braking power.
 #[derive(Debug)]
 struct Overload;
@@ -60,6 +71,8 @@ impl Chain {
             rheostat_w: 0.0,
             iterations: 0,
             converged: true,
+            cooling_residual: 0.0,
+            solved: None,
             split: Split::OFF,
             traction_loss_all_on_w: 0.0,
             storage: self.storages.iter().map(|u| u.model.initial()).collect(),
@@ -121,8 +134,25 @@ impl Chain {
     /// As [`Chain::solve`], reducing the electrodynamic braking to the largest the DC link can
     /// absorb when it cannot take `p_ed` (bisection). Returns the electrodynamic power solved for,
     /// or `None` when not even zero braking can be absorbed.
+    ///
+    /// A step with exactly the inputs of the last one (a dwell, a cruise) keeps the state as it is
+    /// when the chain carries no storage (whose state moves on) and the last solve converged with a
+    /// residual within the tolerance this solve would have: solving again would start from that
+    /// cooling demand, pass once through the same blocks with the same values and stop there, so
+    /// the result is the same to the bit.
     pub fn solve_limited(&self, st: &mut State, p_ed: f64, w_pu: f64, neutral: bool, dt: f64) -> Option<f64> {
+        let key = (p_ed.to_bits(), w_pu.to_bits(), dt.to_bits(), neutral);
+        if self.reuse_repeated_steps
+            && st.solved == Some(key)
+            && self.storages.is_empty()
+            && st.converged
+            && st.cooling_residual.abs() <= cooling_tolerance(p_ed, st.cooling_w)
+        {
+            st.iterations = 1;
+            return Some(p_ed);
+        }
         if self.solve(st, p_ed, w_pu, neutral, dt) {
+            st.solved = Some(key);
             return Some(p_ed);
         }
         let (mut lo, mut hi) = (p_ed, 0.0);
@@ -146,6 +176,7 @@ impl Chain {
     /// regenerated power (no receptive catenary, storage full, rheostat missing or saturated): the
     /// caller must reduce the electrodynamic braking.
     pub fn solve(&self, st: &mut State, p_ed: f64, w_pu: f64, neutral: bool, dt: f64) -> bool {
+        st.solved = None;
         for (u, unit) in self.storages.iter().enumerate() {
             st.storage_limits[u] = unit.model.limits(&st.storage[u], dt);
         }
@@ -169,6 +200,7 @@ impl Chain {
         }
         if self.cooled_fixed.is_empty() && self.cooled_loop.is_empty() {
             st.cooling_w = 0.0;
+            st.cooling_residual = 0.0;
             st.iterations = 1;
             st.converged = true;
             return self.pass(st, w_pu, neutral, 0.0, dt).is_ok();
@@ -179,7 +211,7 @@ impl Chain {
         }
         // secant iteration on r(c) = F(c) - c, started from the last step's value and, for the
         // first update, the last step's slope dF/dc
-        let tol = COOL_TOL_ABS + COOL_TOL_REL * (p_ed.abs() + st.cooling_w);
+        let tol = cooling_tolerance(p_ed, st.cooling_w);
         let mut c = st.cooling_w.max(0.0);
         let mut prev: Option<(f64, f64)> = None;
         st.converged = false;
@@ -191,6 +223,7 @@ impl Chain {
             };
             st.iterations = it;
             let r = f - c;
+            st.cooling_residual = r;
             if r.abs() <= tol {
                 st.converged = true;
                 break;

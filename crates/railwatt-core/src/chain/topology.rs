@@ -371,6 +371,7 @@ pub fn compile(train: &TrainSpec, topology: &TopologySpec, season: Season) -> Re
         traction: None,
         storage_order: (0..storages.len()).collect(),
         storage_control: Default::default(),
+        reuse_repeated_steps: true,
         storages,
         dc_traction_child,
         dc_aux_children,
