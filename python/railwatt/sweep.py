@@ -138,8 +138,8 @@ def set_path(doc, path: str, value, where: str) -> None:
 
 
 class _Docs:
-    """Library documents read once per process (kept as JSON text: a fresh copy is one parse, and
-    a document no axis changes goes to the core as that text)."""
+    """Library documents read once per process, kept as the JSON text the core takes (the core sets
+    the fields that axes change)."""
 
     def __init__(self):
         self.cache = {}
@@ -155,11 +155,6 @@ class _Docs:
             doc = _track(value)[0] if kind == "tracks" else _load(kind, value, default)[0]
             self.cache[key] = to_json(doc)
         return self.cache[key]
-
-    def get(self, kind, value, default):
-        if isinstance(value, dict):
-            return copy.deepcopy(value)
-        return json.loads(self.text(kind, value, default))
 
 
 _DOCS = _Docs()
@@ -210,40 +205,36 @@ def _prepared(sweep: dict, src: str):
 
 
 def variant_docs(base: dict, names, combo, docs: _Docs, where: str) -> dict:
-    """The documents of one variant, as the core takes them. What the axes do not change is made
-    once per process and reused: the scenario part per distinct set of its axes' values, the
-    documents as their JSON text."""
+    """The documents of one variant, as the core's batch takes them: each document its base JSON
+    text with the ``(path, JSON value)`` pairs its axes set (the core sets them), the options as
+    text, and the profile's columns. What the axes do not change is made once per process and
+    reused: the scenario part per distinct set of its axes' values, the documents as their text."""
     scen_axes, doc_axes = [], {}
     for path, value in zip(names, combo):
         head = path.split(".")[0].split("[")[0]
         if head in ("general_inputs", "topology_specification", "plan_options"):
             scen_axes.append((path, value))
         else:
-            doc_axes.setdefault(head, []).append((path[len(head) + 1:], value))
-    g, t, opts_json, plan_json = _scenario_part(base, scen_axes, where)
+            doc_axes.setdefault(head, []).append((path[len(head) + 1:], to_json(value)))
+    g, _, opts_json, plan_json = _scenario_part(base, scen_axes, where)
 
-    def text(head, kind):
-        if head not in doc_axes:
-            return docs.text(*kind), None
-        doc = docs.get(*kind)
-        for rest, value in doc_axes[head]:
-            set_path(doc, rest, value, where)
-        return to_json(doc), doc
+    def doc(head, kind):
+        return docs.text(*kind), doc_axes.get(head, [])
 
-    texts = {}
-    texts["train"], train = text("train", ("trains", g["train"], library.DEFAULT_TRAIN))
-    train_topology = train.get("topology") if train is not None else _train_topology(texts["train"])
+    v = {"train": doc("train", ("trains", g["train"], library.DEFAULT_TRAIN))}
+    set_topology = [json.loads(x) for p, x in v["train"][1] if p == "topology"]
+    train_topology = set_topology[-1] if set_topology else _train_topology(v["train"][0])
     topo_name = g["topology"] or train_topology or library.DEFAULT_TOPOLOGY
-    texts["topology"], _ = text("topology", ("topologies", topo_name, library.DEFAULT_TOPOLOGY))
+    v["topology"] = doc("topology", ("topologies", topo_name, library.DEFAULT_TOPOLOGY))
     if g["profile"] is None:
-        texts["track"], _ = text("track", ("tracks", g["track"], library.DEFAULT_TRACK))
+        v["track"] = doc("track", ("tracks", g["track"], library.DEFAULT_TRACK))
+        v["profile"] = None
     elif "track" in doc_axes:
         raise SpecError([(where, "track", "this scenario simulates a profile: there is no track to change")])
-    v = {"train": texts["train"], "topology": texts["topology"], "options": opts_json, "plan_options": plan_json}
-    if "track" in texts:
-        v["track"] = texts["track"]
     else:
+        v["track"] = None
         v["profile"] = _profile_bytes(g["profile"])
+    v["options"], v["plan_options"] = opts_json, plan_json
     return v
 
 
@@ -272,43 +263,75 @@ def _profile_bytes(profile):
     return _PROFILES[key]
 
 
-def run_chunk(chunk_id: int, sweep: dict, src: str, ids, indicators, threads: int = 1) -> list[dict]:
-    """Runs one chunk in the core: a row per variant (an error row with its message when it fails).
-    The variants' documents are made here, so that workers share that work too."""
+def run_chunk(chunk_id: int, sweep: dict, src: str, ids, indicators, threads: int = 1) -> dict:
+    """Runs one chunk in the core: its table as columns, a row per variant (an error row with its
+    message when it fails). The variants' documents are made here, so that workers share that work
+    too; each distinct document goes to the core once."""
+    import numpy as np
+
     base, names, combos = _prepared(sweep, src)
+    texts, text_index, profiles, profile_index = [], {}, [], {}
+
+    def text(t):
+        i = text_index.get(t)
+        if i is None:
+            i = text_index[t] = len(texts)
+            texts.append(t)
+        return i
+
+    def profile(p):
+        i = profile_index.get(id(p))
+        if i is None:
+            i = profile_index[id(p)] = len(profiles)
+            profiles.append(p)
+        return i
+
+    def ref(d):
+        return text(d[0]), d[1]
+
     variants, failed = [], {}
     for vid in ids:
         try:
-            variants.append(variant_docs(base, names, combos[vid], _DOCS, f"{src}: variant {vid}"))
+            v = variant_docs(base, names, combos[vid], _DOCS, f"{src}: variant {vid}")
         except SpecError as e:
             failed[vid] = str(e)
-            variants.append(None)
-    results = iter(_core.batch([v for v in variants if v is not None], threads))
-    out = []
-    for vid, v in zip(ids, variants):
-        ok, text = (False, failed[vid]) if v is None else next(results)
-        row = {"variant": vid, "chunk": chunk_id, "status": "ok" if ok else "error", "error": "" if ok else text}
-        if ok:
-            doc = json.loads(text)
-            s = doc["summary"]
-            for k in indicators:
-                v = s.get(k)
-                row[k] = float(v) if isinstance(v, (int, float)) else float("nan")
-            if doc.get("plan"):
-                row["plan_duration_s"] = doc["plan"]["duration_s"]
-        else:
-            for k in indicators:
-                row[k] = float("nan")
-        out.append(row)
-    return out
+            continue
+        variants.append((ref(v["train"]), ref(v["topology"]), None if v["track"] is None else ref(v["track"]),
+                         None if v["profile"] is None else profile(v["profile"]),
+                         (text(v["plan_options"]), []), (text(v["options"]), [])))
+    errors, values, durations = _core.batch(texts, profiles, variants, list(indicators), threads)
+    values = np.frombuffer(values, dtype="<f8").reshape(len(variants), len(indicators))
+    n = len(ids)
+    status, error = [], []
+    table = np.full((n, len(indicators)), np.nan)
+    plan = np.full(n, np.nan)
+    k = 0
+    for row, vid in enumerate(ids):
+        if vid in failed:
+            status.append("error")
+            error.append(failed[vid])
+            continue
+        e = errors[k]
+        status.append("ok" if e is None else "error")
+        error.append("" if e is None else e)
+        table[row] = values[k]
+        if durations[k] is not None:
+            plan[row] = durations[k]
+        k += 1
+    cols = {"variant": list(ids), "chunk": [chunk_id] * n, "status": status, "error": error}
+    for j, name in enumerate(indicators):
+        cols[name] = table[:, j]
+    if any(d is not None for d in durations):
+        cols["plan_duration_s"] = plan
+    return cols
 
 
-def _write_part(out: Path, chunk_id: int, rows, names, combos_by_id) -> None:
+def _write_part(out: Path, chunk_id: int, columns: dict, names, combos_by_id) -> None:
     import pandas as pd
 
     from .report.writer import atomic
 
-    df = pd.DataFrame(rows)
+    df = pd.DataFrame(columns)
     for j, name in enumerate(names):
         df.insert(1 + j, name, [_plain(combos_by_id[v][j]) for v in df["variant"]])
     atomic(out / "parts" / f"part-{chunk_id:06d}.parquet", lambda p: df.to_parquet(p, index=False))
@@ -356,8 +379,8 @@ def run_sweep(sweep, out_dir, workers: int = 2, scheduler: str | None = None, in
     if in_process:
         for c in todo:
             ids = chunks[c]
-            rows = run_chunk(c, doc, src, ids, indicators, threads=max(1, workers))
-            _write_part(out, c, rows, names, combos_by_id)
+            cols = run_chunk(c, doc, src, ids, indicators, threads=max(1, workers))
+            _write_part(out, c, cols, names, combos_by_id)
             report(len(ids))
             if on_chunk:
                 on_chunk(c)
@@ -377,8 +400,8 @@ def run_sweep(sweep, out_dir, workers: int = 2, scheduler: str | None = None, in
                 futures[client.submit(run_chunk, c, doc, src, chunks[c], indicators, 1, pure=False, retries=3)] = c
             for fut in as_completed(list(futures)):
                 c = futures[fut]
-                rows = fut.result()
-                _write_part(out, c, rows, names, combos_by_id)
+                cols = fut.result()
+                _write_part(out, c, cols, names, combos_by_id)
                 report(len(chunks[c]))
                 if on_chunk:
                     on_chunk(c, client)

@@ -1,4 +1,5 @@
-//! Cost of one sweep variant in the core, by stage (parse, compile, trajectory, simulate).
+//! Cost of one sweep variant in the core, by stage (parse, compile, trajectory, simulate), and of a
+//! batch of 200 simulation-only variants on one thread (the transformer's idle losses varied).
 
 mod common;
 
@@ -22,6 +23,23 @@ fn bench(c: &mut Criterion) {
     g.bench_function("compile", |b| b.iter(|| black_box(Model::compile(&train, &topo, &opts).unwrap())));
     g.bench_function("trajectory", |b| b.iter(|| black_box(Trajectory::from_spec(&prof, opts.smoothing).unwrap())));
     g.bench_function("simulate_summary", |b| b.iter(|| black_box(simulate_recorded(&model, &traj, false).unwrap().summary.wh_per_km)));
+    let b = railwatt_core::batch::Batch {
+        texts: vec![train_json.clone(), topo_json.clone(), "{}".into()],
+        profiles: vec![prof.clone()],
+        variants: (0..200)
+            .map(|i| railwatt_core::batch::Variant {
+                train: railwatt_core::batch::DocRef { base: 0, set: vec![("components.transformer.p_idle_kw".into(), format!("{}", 1.0 + 2.0 * i as f64))] },
+                topology: railwatt_core::batch::DocRef::new(1),
+                track: None,
+                profile: Some(0),
+                plan_options: railwatt_core::batch::DocRef::new(2),
+                options: railwatt_core::batch::DocRef::new(2),
+            })
+            .collect(),
+        indicators: vec!["energy_pantograph_net_kwh".into(), "wh_per_km".into()],
+    };
+    g.sample_size(10);
+    g.bench_function("batch_200_one_thread", |bch| bch.iter(|| black_box(railwatt_core::batch::run(&b, 1).len())));
     g.finish();
 }
 

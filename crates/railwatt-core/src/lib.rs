@@ -5,6 +5,7 @@
 pub mod chain;
 pub mod component;
 pub mod control;
+pub mod batch;
 pub mod error;
 pub mod map;
 pub mod numeric;
@@ -63,22 +64,42 @@ pub fn plan_documents(train: &str, track: &str, options: &str, chain: Option<(&s
     let (Some(t), Some(k), Some(o)) = (t, k, o) else {
         return Err(Error::Spec(issues));
     };
+    let chain = match chain {
+        Some((topology, sim)) if planned_through_chain(&o) => {
+            Some((spec::from_json::<spec::TopologySpec>("topology", topology)?, spec::from_json::<spec::SimulationOptions>("options", sim)?))
+        }
+        _ => None,
+    };
+    plan_specs(&t, &k, &o, chain.as_ref().map(|(g, so)| (g, so)))
+}
+
+/// Whether a plan with these options goes through the traction chain (the energy-optimal mode's
+/// pantograph objective), so that the topology and simulation options are planner inputs too.
+pub fn planned_through_chain(o: &planner::PlanOptions) -> bool {
+    o.mode == planner::Mode::EnergyOptimal && o.objective == planner::optimal::Objective::Pantograph
+}
+
+/// As [`plan_documents`], from parsed documents.
+pub fn plan_specs(
+    t: &spec::TrainSpec,
+    k: &spec::track::TrackSpec,
+    o: &planner::PlanOptions,
+    chain: Option<(&spec::TopologySpec, &spec::SimulationOptions)>,
+) -> Result<planner::Plan> {
     let mut is = error::Issues::new("train");
     t.vehicle.validate("vehicle", &mut is);
     if !is.is_empty() {
         return Err(Error::Spec(is.list));
     }
     let map = match chain {
-        Some((topology, sim)) if o.mode == planner::Mode::EnergyOptimal && o.objective == planner::optimal::Objective::Pantograph => {
-            let g = spec::from_json::<spec::TopologySpec>("topology", topology)?;
-            let so = spec::from_json::<spec::SimulationOptions>("options", sim)?;
-            let with_storage = !Model::compile(&t, &g, &so)?.chain.storages.is_empty();
-            let bare = spec::SimulationOptions { storage: spec::StorageChoice::None, ..so };
-            Some(planner::optimal::PantographMap::new(&Model::compile(&t, &g, &bare)?, with_storage)?)
+        Some((g, so)) if planned_through_chain(o) => {
+            let with_storage = !Model::compile(t, g, so)?.chain.storages.is_empty();
+            let bare = spec::SimulationOptions { storage: spec::StorageChoice::None, ..so.clone() };
+            Some(planner::optimal::PantographMap::new(&Model::compile(t, g, &bare)?, with_storage)?)
         }
         _ => None,
     };
-    planner::plan_with(&vehicle::Vehicle::from_spec(&t.vehicle), &k, &o, map.as_ref())
+    planner::plan_with(&vehicle::Vehicle::from_spec(&t.vehicle), k, o, map.as_ref())
 }
 
 /// Plans a track and simulates the planned trajectory through the train's chain.
@@ -142,88 +163,4 @@ pub fn validate_document(kind: &str, json: &str, train: Option<&str>) -> Vec<Spe
         },
         other => vec![SpecIssue::new("", "", format!("unknown document kind '{other}'"))],
     }
-}
-
-/// One variant of a parameter study: the documents of a run. With a `track` it is planned first
-/// (`plan_options`), else `profile` is simulated as given.
-#[derive(Debug, Clone)]
-pub struct Variant {
-    pub train: String,
-    pub topology: String,
-    pub track: Option<String>,
-    pub profile: Option<spec::ProfileSpec>,
-    pub plan_options: String,
-    pub options: String,
-}
-
-/// The outcome of a variant: its summary (and its plan's), or the error that stopped it.
-pub type VariantResult = std::result::Result<(Summary, Option<planner::PlanSummary>), Error>;
-
-/// Runs variants on `threads` threads (0: all cores). Planning is done once per distinct set of
-/// planner inputs (vehicle, track, planner options) and shared; every variant is computed on its
-/// own, so the results do not depend on the number of threads. Only summaries are kept.
-pub fn batch(variants: &[Variant], threads: usize) -> Vec<VariantResult> {
-    use rayon::prelude::*;
-    use std::collections::HashMap;
-
-    let pool = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
-        Ok(p) => p,
-        Err(e) => return variants.iter().map(|_| Err(Error::Simulation(format!("no thread pool: {e}")))).collect(),
-    };
-    pool.install(|| {
-        // the planner's inputs of each variant, as a key
-        let keys: Vec<Option<std::result::Result<String, Error>>> = variants
-            .par_iter()
-            .map(|v| {
-                v.track.as_ref().map(|track| {
-                    let po = spec::from_json::<planner::PlanOptions>("options", &v.plan_options)?;
-                    if po.mode == planner::Mode::EnergyOptimal && po.objective == planner::optimal::Objective::Pantograph {
-                        // planned through the chain: everything counts
-                        return Ok(format!("{}\u{0}{}\u{0}{}\u{0}{track}\u{0}{}", v.train, v.topology, v.options, v.plan_options));
-                    }
-                    let t = spec::from_json::<spec::TrainSpec>("train", &v.train)?;
-                    let vehicle = serde_json::to_string(&t.vehicle).map_err(|e| Error::Simulation(e.to_string()))?;
-                    Ok(format!("{vehicle}\u{0}{track}\u{0}{}", v.plan_options))
-                })
-            })
-            .collect();
-        let mut distinct: Vec<(String, usize)> = Vec::new();
-        let mut seen: HashMap<&str, usize> = HashMap::new();
-        for (i, k) in keys.iter().enumerate() {
-            if let Some(Ok(k)) = k {
-                if !seen.contains_key(k.as_str()) {
-                    seen.insert(k.as_str(), distinct.len());
-                    distinct.push((k.clone(), i));
-                }
-            }
-        }
-        let plans: Vec<Result<planner::Plan>> = distinct
-            .par_iter()
-            .map(|(_, i)| {
-                let v = &variants[*i];
-                plan_documents(&v.train, v.track.as_deref().unwrap_or_default(), &v.plan_options, Some((&v.topology, &v.options)))
-            })
-            .collect();
-        variants
-            .par_iter()
-            .enumerate()
-            .map(|(i, v)| -> VariantResult {
-                let (profile, plan_summary) = match &keys[i] {
-                    None => (v.profile.clone().unwrap_or_default(), None),
-                    Some(Err(e)) => return Err(e.clone()),
-                    Some(Ok(k)) => match &plans[seen[k.as_str()]] {
-                        Ok(p) => (p.to_profile(), Some(p.summary())),
-                        Err(e) => return Err(e.clone()),
-                    },
-                };
-                let t = spec::from_json::<spec::TrainSpec>("train", &v.train)?;
-                let g = spec::from_json::<spec::TopologySpec>("topology", &v.topology)?;
-                let o = spec::from_json::<spec::SimulationOptions>("options", &v.options)?;
-                let model = Model::compile(&t, &g, &o)?;
-                let traj = Trajectory::from_spec(&profile, o.smoothing)?;
-                let r = simulate_recorded(&model, &traj, false)?;
-                Ok((r.summary, plan_summary))
-            })
-            .collect()
-    })
 }

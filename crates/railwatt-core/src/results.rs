@@ -94,6 +94,22 @@ pub struct Summary {
     pub warnings: Vec<String>,
 }
 
+impl Summary {
+    /// The values of the named fields, NaN for one that is not a number here (absent, `null`, a
+    /// text or a list); booleans count as 0 and 1.
+    pub fn indicators(&self, names: &[String]) -> Vec<f64> {
+        let v = serde_json::to_value(self).unwrap_or_default();
+        names
+            .iter()
+            .map(|n| match v.get(n) {
+                Some(serde_json::Value::Number(x)) => x.as_f64().unwrap_or(f64::NAN),
+                Some(serde_json::Value::Bool(b)) => *b as u8 as f64,
+                _ => f64::NAN,
+            })
+            .collect()
+    }
+}
+
 #[derive(Debug, Clone, Default, Serialize)]
 pub struct StorageSummary {
     pub id: String,

@@ -161,43 +161,67 @@ fn profile_from_dict(profile: &Bound<'_, PyDict>) -> PyResult<ProfileSpec> {
     })
 }
 
-/// batch(variants, threads) -> [(ok, json)]: each variant a dict of JSON texts (`train`,
-/// `topology`, `track` or a `profile` dict of float64 bytes, `plan_options`, `options`); the result
-/// `{"summary": ..., "plan": ...}` or the error message.
+/// A document of a batch variant: (index of its base text, [(path, JSON value)]).
+type DocRef = (usize, Vec<(String, String)>);
+
+/// batch(texts, profiles, variants, indicators, threads) -> (errors, values, plan_durations)
+///
+/// `texts`: the distinct JSON documents; `profiles`: profile dicts of float64 bytes; each variant a
+/// tuple (train, topology, track or None, profile index or None, plan_options, options), each
+/// document a (text index, [(path, JSON value)]). Per variant: its error message or None, its
+/// indicators (one row of little-endian float64 in `values`), its plan's running time or None.
 #[pyfunction]
-fn batch(py: Python<'_>, variants: Vec<Bound<'_, PyDict>>, threads: usize) -> PyResult<Vec<(bool, String)>> {
-    let get = |d: &Bound<'_, PyDict>, k: &str| -> PyResult<Option<String>> {
-        match d.get_item(k)? {
-            Some(v) if !v.is_none() => Ok(Some(v.extract::<String>()?)),
-            _ => Ok(None),
-        }
+fn batch<'py>(
+    py: Python<'py>,
+    texts: Vec<String>,
+    profiles: Vec<Bound<'py, PyDict>>,
+    variants: Vec<(DocRef, DocRef, Option<DocRef>, Option<usize>, DocRef, DocRef)>,
+    indicators: Vec<String>,
+    threads: usize,
+) -> PyResult<(Vec<Option<String>>, Bound<'py, PyBytes>, Vec<Option<f64>>)> {
+    use railwatt_core::batch::{Batch, DocRef as Doc, Variant};
+    let doc = |(base, set): DocRef| Doc { base, set };
+    let b = Batch {
+        texts,
+        profiles: profiles.iter().map(profile_from_dict).collect::<PyResult<_>>()?,
+        variants: variants
+            .into_iter()
+            .map(|(train, topology, track, profile, plan_options, options)| Variant {
+                train: doc(train),
+                topology: doc(topology),
+                track: track.map(doc),
+                profile,
+                plan_options: doc(plan_options),
+                options: doc(options),
+            })
+            .collect(),
+        indicators,
     };
-    let mut vs = Vec::with_capacity(variants.len());
-    for d in &variants {
-        let profile = match d.get_item("profile")? {
-            Some(p) if !p.is_none() => Some(profile_from_dict(p.downcast::<PyDict>()?)?),
-            _ => None,
-        };
-        vs.push(railwatt_core::Variant {
-            train: get(d, "train")?.unwrap_or_default(),
-            topology: get(d, "topology")?.unwrap_or_default(),
-            track: get(d, "track")?,
-            profile,
-            plan_options: get(d, "plan_options")?.unwrap_or_else(|| "{}".into()),
-            options: get(d, "options")?.unwrap_or_else(|| "{}".into()),
-        });
+    let out = py.allow_threads(|| railwatt_core::batch::run(&b, threads));
+    let k = b.indicators.len();
+    let (mut errors, mut durations) = (Vec::with_capacity(out.len()), Vec::with_capacity(out.len()));
+    let values = PyBytes::new_with(py, 8 * k * out.len(), |buf| {
+        for (r, row) in out.iter().zip(buf.chunks_exact_mut(8 * k.max(1))) {
+            for (j, cell) in row.chunks_exact_mut(8).enumerate() {
+                let v = r.as_ref().ok().and_then(|o| o.indicators.get(j).copied()).unwrap_or(f64::NAN);
+                cell.copy_from_slice(&v.to_le_bytes());
+            }
+        }
+        Ok(())
+    })?;
+    for r in out {
+        match r {
+            Ok(o) => {
+                errors.push(None);
+                durations.push(o.plan_duration_s);
+            }
+            Err(e) => {
+                errors.push(Some(e.to_string()));
+                durations.push(None);
+            }
+        }
     }
-    let out = py.allow_threads(|| railwatt_core::batch(&vs, threads));
-    Ok(out
-        .into_iter()
-        .map(|r| match r {
-            Ok((s, p)) => match serde_json::to_string(&serde_json::json!({"summary": s, "plan": p})) {
-                Ok(j) => (true, j),
-                Err(e) => (false, e.to_string()),
-            },
-            Err(e) => (false, e.to_string()),
-        })
-        .collect())
+    Ok((errors, values, durations))
 }
 
 /// validate(kind, json, train_json=None) -> [(document, path, message)]

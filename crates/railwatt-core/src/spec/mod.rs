@@ -22,20 +22,27 @@ use serde::de::DeserializeOwned;
 /// the field and the document it belongs to (`vehicle.mass_t: invalid type: string "heavy", expected f64`).
 pub fn from_json<T: DeserializeOwned>(doc: &str, json: &str) -> Result<T> {
     let de = &mut serde_json::Deserializer::from_str(json);
-    serde_path_to_error::deserialize(de).map_err(|e| {
-        let path = e.path().to_string();
-        let mut path = if path == "." { String::new() } else { path };
-        let msg = e.inner().to_string();
-        // serde_json appends " at line L column C" which refers to the JSON text we were handed,
-        // not to the user's file: drop it.
-        let mut msg = match msg.rfind(" at line ") {
-            Some(i) => msg[..i].to_string(),
-            None => msg,
-        };
-        if let Some((inner, m)) = tagged::split(&msg) {
-            path = if path.is_empty() { inner.to_string() } else { format!("{path}.{inner}") };
-            msg = m.to_string();
-        }
-        Error::Spec(vec![SpecIssue::new(doc, path, msg)])
-    })
+    serde_path_to_error::deserialize(de).map_err(|e| issue(doc, e))
+}
+
+/// As [`from_json`], from a parsed JSON value.
+pub fn from_value<T: DeserializeOwned>(doc: &str, value: &serde_json::Value) -> Result<T> {
+    serde_path_to_error::deserialize(value).map_err(|e| issue(doc, e))
+}
+
+fn issue(doc: &str, e: serde_path_to_error::Error<serde_json::Error>) -> Error {
+    let path = e.path().to_string();
+    let mut path = if path == "." { String::new() } else { path };
+    let msg = e.inner().to_string();
+    // serde_json appends " at line L column C" which refers to the JSON text we were handed,
+    // not to the user's file: drop it.
+    let mut msg = match msg.rfind(" at line ") {
+        Some(i) => msg[..i].to_string(),
+        None => msg,
+    };
+    if let Some((inner, m)) = tagged::split(&msg) {
+        path = if path.is_empty() { inner.to_string() } else { format!("{path}.{inner}") };
+        msg = m.to_string();
+    }
+    Error::Spec(vec![SpecIssue::new(doc, path, msg)])
 }

@@ -1,0 +1,107 @@
+//! Parameter-study batches: each variant is the run of its documents, to the bit, whatever the
+//! number of threads; plans are shared; a bad variant is an error of its own.
+
+mod common;
+
+use common::*;
+use railwatt_core::batch::{self, Batch, DocRef, Variant};
+use railwatt_core::spec::SimulationOptions;
+
+fn set(base: usize, path: &str, value: &str) -> DocRef {
+    DocRef { base, set: vec![(path.to_string(), value.to_string())] }
+}
+
+fn profile_variant(train: DocRef) -> Variant {
+    Variant { train, topology: DocRef::new(1), track: None, profile: Some(0), plan_options: DocRef::new(2), options: DocRef::new(2) }
+}
+
+fn indicators() -> Vec<String> {
+    ["energy_pantograph_net_kwh", "wh_per_km", "soc_end", "train", "steps"].iter().map(|s| s.to_string()).collect()
+}
+
+#[test]
+fn profile_variants_are_their_own_runs() {
+    let b = Batch {
+        texts: vec![train_json("regional_emu_15kv"), topology_json("T01"), "{}".into()],
+        profiles: vec![example_profile()],
+        variants: vec![
+            profile_variant(DocRef::new(0)),
+            profile_variant(set(0, "vehicle.mass_t", "140")),
+            profile_variant(set(0, "components.transformer.p_idle_kw", "40.5")),
+            profile_variant(set(0, "vehicle.mass_t", "-5")),
+            profile_variant(set(0, "vehicle.mass_t.x", "1")),
+            profile_variant(set(0, "vehicle.mass_t", "{not json")),
+            Variant { profile: Some(7), ..profile_variant(DocRef::new(0)) },
+        ],
+        indicators: indicators(),
+    };
+    let one = batch::run(&b, 1);
+    let two = batch::run(&b, 2);
+    assert_eq!(one.len(), b.variants.len());
+    for (a, c) in one.iter().zip(&two) {
+        match (a, c) {
+            (Ok(a), Ok(c)) => assert!(a.indicators.iter().zip(&c.indicators).all(|(x, y)| x.to_bits() == y.to_bits())),
+            (Err(a), Err(c)) => assert_eq!(a.to_string(), c.to_string()),
+            _ => panic!("1 and 2 threads disagree"),
+        }
+    }
+    // the runs done directly
+    let o = SimulationOptions::default();
+    let mut heavy = train("regional_emu_15kv");
+    heavy.vehicle.mass_t = 140.0;
+    let mut idle = train("regional_emu_15kv");
+    match idle.components.get_mut("transformer") {
+        Some(railwatt_core::spec::ComponentSpec::Transformer(b)) => b.p_idle_kw = 40.5,
+        _ => panic!("the default train has a transformer"),
+    }
+    for (i, t) in [(0, train("regional_emu_15kv")), (1, heavy), (2, idle)] {
+        let direct = run_summary(&t, &o);
+        let got = one[i].as_ref().unwrap();
+        assert_eq!(got.indicators[0].to_bits(), direct.energy_pantograph_net_kwh.to_bits(), "variant {i}");
+        assert_eq!(got.indicators[1].to_bits(), direct.wh_per_km.to_bits(), "variant {i}");
+        // no storage: no state of charge; a text is not a number; a count is
+        assert!(got.indicators[2].is_nan() && got.indicators[3].is_nan());
+        assert_eq!(got.indicators[4], 4273.0);
+        assert_eq!(got.plan_duration_s, None);
+    }
+    let v1 = one[1].as_ref().unwrap().indicators[0];
+    assert!(v1 > one[0].as_ref().unwrap().indicators[0], "a heavier train needs more");
+    let err = |i: usize| one[i].as_ref().unwrap_err().to_string();
+    assert!(err(3).contains("vehicle.mass_t"), "{}", err(3));
+    assert!(err(4).contains("train") && err(4).contains("'x' is not a field here"), "{}", err(4));
+    assert!(err(5).contains("not a JSON value"), "{}", err(5));
+    assert!(err(6).contains("no profile 7"), "{}", err(6));
+}
+
+fn run_summary(t: &railwatt_core::spec::TrainSpec, o: &SimulationOptions) -> railwatt_core::Summary {
+    run(t, &topology("T01"), &example_profile(), o).summary
+}
+
+#[test]
+fn planned_variants_share_a_plan_when_the_planner_inputs_agree() {
+    let track = serde_json::to_string(&regional_140()).unwrap();
+    let planned = |train: DocRef| Variant { train, topology: DocRef::new(1), track: Some(DocRef::new(3)), profile: None, plan_options: DocRef::new(4), options: DocRef::new(2) };
+    let b = Batch {
+        texts: vec![train_json("regional_emu_15kv"), topology_json("T01"), "{}".into(), track.clone(), r#"{"mode": "coasting"}"#.into()],
+        profiles: vec![],
+        variants: vec![
+            planned(DocRef::new(0)),
+            planned(set(0, "components.transformer.p_idle_kw", "40")),
+            planned(set(0, "vehicle.mass_t", "140")),
+            Variant { track: Some(set(3, "rows[99].speed_limit_kmh", "80")), ..planned(DocRef::new(0)) },
+        ],
+        indicators: indicators(),
+    };
+    let out = batch::run(&b, 2);
+    let direct = railwatt_core::plan_and_simulate_documents(&b.texts[0], &b.texts[1], &track, &b.texts[4], "{}").unwrap();
+    let first = out[0].as_ref().unwrap();
+    assert_eq!(first.indicators[0].to_bits(), direct.1.summary.energy_pantograph_net_kwh.to_bits());
+    assert_eq!(first.plan_duration_s, Some(direct.0.summary().duration_s));
+    // the transformer is no planner input: the same plan; the mass is one: a plan of its own that
+    // keeps to the same timetable
+    let d = |i: usize| out[i].as_ref().unwrap().plan_duration_s.unwrap();
+    assert_eq!(d(1), d(0));
+    assert!(out[1].as_ref().unwrap().indicators[0] > first.indicators[0]);
+    assert!((d(2) - d(0)).abs() < 5.0 && out[2].as_ref().unwrap().indicators[0] > first.indicators[0]);
+    assert!(out[3].as_ref().unwrap_err().to_string().contains("no element [99] here"));
+}
