@@ -65,76 +65,81 @@ pub fn simulate_recorded(model: &Model, traj: &Trajectory, record: bool) -> Resu
     if n == 0 {
         return Err(Error::spec("profile", "time_s", "a profile needs at least 2 samples"));
     }
-    // without recording the columns stay empty (their names are dropped at the end)
-    let rows = if record { n } else { 0 };
     let veh = &model.vehicle;
     let ch = &model.chain;
     let mut cols = Columns::default();
-    let c_time = cols.add("time_s", rows);
-    let c_dt = cols.add("duration_s", rows);
-    let c_pos = cols.add("position_m", rows);
-    let c_ds = cols.add("distance_m", rows);
-    let c_v0 = cols.add("speed_start_kmh", rows);
-    let c_v1 = cols.add("speed_end_kmh", rows);
-    let c_vm = cols.add("speed_kmh", rows);
-    let c_acc = cols.add("acceleration_mps2", rows);
-    let c_grad = cols.add("gradient_permille", rows);
-    let c_rad = cols.add("curve_radius_m", rows);
-    let c_tun = cols.add("tunnel", rows);
-    let c_neu = cols.add("neutral_section", rows);
-    let c_fw = cols.add("force_wheel_kn", rows);
-    let c_fin = cols.add("force_inertia_kn", rows);
-    let c_fres = cols.add("force_resistance_kn", rows);
-    let c_fgrad = cols.add("force_gradient_kn", rows);
-    let c_fcur = cols.add("force_curve_kn", rows);
-    let c_fed = cols.add("force_electrodynamic_kn", rows);
-    let c_ffr = cols.add("force_friction_kn", rows);
-    let c_ftmax = cols.add("force_traction_max_kn", rows);
-    let c_fbmax = cols.add("force_ed_brake_max_kn", rows);
-    let c_pw = cols.add("power_wheel_kw", rows);
-    let c_ped = cols.add("power_electrodynamic_kw", rows);
-    let c_pfr = cols.add("power_friction_brake_kw", rows);
-    let c_adh = cols.add("adhesion_utilisation", rows);
-    let c_rpm = cols.add("motor_speed_rpm", rows);
-    let c_torque = cols.add("motor_torque_nm", rows);
+    // a column of n rows, named as by format!; without recording none is made (nor its name), and
+    // the index is never used
+    macro_rules! col {
+        ($($name:tt)+) => {
+            if record { cols.add(format!($($name)+), n) } else { 0 }
+        };
+    }
+    let c_time = col!("time_s");
+    let c_dt = col!("duration_s");
+    let c_pos = col!("position_m");
+    let c_ds = col!("distance_m");
+    let c_v0 = col!("speed_start_kmh");
+    let c_v1 = col!("speed_end_kmh");
+    let c_vm = col!("speed_kmh");
+    let c_acc = col!("acceleration_mps2");
+    let c_grad = col!("gradient_permille");
+    let c_rad = col!("curve_radius_m");
+    let c_tun = col!("tunnel");
+    let c_neu = col!("neutral_section");
+    let c_fw = col!("force_wheel_kn");
+    let c_fin = col!("force_inertia_kn");
+    let c_fres = col!("force_resistance_kn");
+    let c_fgrad = col!("force_gradient_kn");
+    let c_fcur = col!("force_curve_kn");
+    let c_fed = col!("force_electrodynamic_kn");
+    let c_ffr = col!("force_friction_kn");
+    let c_ftmax = col!("force_traction_max_kn");
+    let c_fbmax = col!("force_ed_brake_max_kn");
+    let c_pw = col!("power_wheel_kw");
+    let c_ped = col!("power_electrodynamic_kw");
+    let c_pfr = col!("power_friction_brake_kw");
+    let c_adh = col!("adhesion_utilisation");
+    let c_rpm = col!("motor_speed_rpm");
+    let c_torque = col!("motor_torque_nm");
     let mut node_cols = Vec::new();
     for (i, node) in ch.nodes.iter().enumerate() {
         match &node.model {
             NodeModel::Block(_) => node_cols.push(NodeCols {
                 node: i,
-                p_in: cols.add(format!("{}_p_in_kw", node.id), rows),
-                p_out: cols.add(format!("{}_p_out_kw", node.id), rows),
-                loss: Some(cols.add(format!("{}_loss_kw", node.id), rows)),
+                p_in: col!("{}_p_in_kw", node.id),
+                p_out: col!("{}_p_out_kw", node.id),
+                loss: Some(col!("{}_loss_kw", node.id)),
             }),
             NodeModel::DcLink => node_cols.push(NodeCols {
                 node: i,
-                p_in: cols.add(format!("{}_in_kw", node.id), rows),
-                p_out: cols.add(format!("{}_out_kw", node.id), rows),
+                p_in: col!("{}_in_kw", node.id),
+                p_out: col!("{}_out_kw", node.id),
                 loss: None,
             }),
             // its signals are the storage columns below
             NodeModel::Storage { .. } => {}
             NodeModel::Load { .. } => {
-                let c = cols.add(format!("{}_kw", node.id), rows);
+                let c = col!("{}_kw", node.id);
                 node_cols.push(NodeCols { node: i, p_in: c, p_out: c, loss: None })
             }
             // their powers are the columns rheostat_kw and pantograph_kw
             NodeModel::Rheostat { .. } | NodeModel::Pantograph => {}
         }
     }
-    let c_cool = cols.add("cooling_kw", rows);
-    let c_aux = cols.add("auxiliary_kw", rows);
-    let c_rheo = cols.add("rheostat_kw", rows);
-    let c_pant = cols.add("pantograph_kw", rows);
-    let c_uns = cols.add("unserved_kw", rows);
-    let c_active = cols.add("active_motors", rows);
+    let c_cool = col!("cooling_kw");
+    let c_aux = col!("auxiliary_kw");
+    let c_rheo = col!("rheostat_kw");
+    let c_pant = col!("pantograph_kw");
+    let c_uns = col!("unserved_kw");
+    let c_active = col!("active_motors");
     let groups = ch.traction.as_ref().map(|t| t.groups).unwrap_or(0);
-    let c_groups: Vec<usize> = (0..groups).map(|g| cols.add(format!("group_{}_power_kw", g + 1), rows)).collect();
+    let c_groups: Vec<usize> = (0..groups).map(|g| col!("group_{}_power_kw", g + 1)).collect();
     // motor + inverter losses (the traction losses of 2.5.16)
     let inverter = ch.nodes[ch.motor].parent.filter(|&p| ch.nodes[p].kind == "motor_inverter");
     let traction_nodes: Vec<usize> = std::iter::once(ch.motor).chain(inverter).collect();
     let (mut e_trac_loss, mut e_trac_loss_all_on) = (0.0, 0.0);
-    let c_elec = cols.add("electrified", rows);
+    let c_elec = col!("electrified");
     struct StorageCols {
         power: usize,
         voltage: usize,
@@ -148,13 +153,13 @@ pub fn simulate_recorded(model: &Model, traj: &Trajectory, record: bool) -> Resu
         .storages
         .iter()
         .map(|u| StorageCols {
-            power: cols.add(format!("{}_power_kw", u.id), rows),
-            voltage: cols.add(format!("{}_voltage_v", u.id), rows),
-            current: cols.add(format!("{}_current_a", u.id), rows),
-            soc: cols.add(format!("{}_soc", u.id), rows),
-            soc_wh: cols.add(format!("{}_soc_wh", u.id), rows),
-            limit: cols.add(format!("{}_limit", u.id), rows),
-            loss: cols.add(format!("{}_internal_loss_kw", u.id), rows),
+            power: col!("{}_power_kw", u.id),
+            voltage: col!("{}_voltage_v", u.id),
+            current: col!("{}_current_a", u.id),
+            soc: col!("{}_soc", u.id),
+            soc_wh: col!("{}_soc_wh", u.id),
+            limit: col!("{}_limit", u.id),
+            loss: col!("{}_internal_loss_kw", u.id),
         })
         .collect();
     let (mut e_st_term, mut e_st_ch, mut e_st_dis, mut e_st_loss, mut e_st_stored) = (0.0, 0.0, 0.0, 0.0, 0.0);
@@ -465,9 +470,6 @@ pub fn simulate_recorded(model: &Model, traj: &Trajectory, record: bool) -> Resu
                 "the given positions differ from those integrated from the speed by up to {d:.1} m: positions are taken from the speed"
             ));
         }
-    }
-    if !record {
-        cols = Columns::default();
     }
     Ok(Results { columns: cols, summary: s })
 }

@@ -21,13 +21,16 @@ use serde::de::DeserializeOwned;
 /// Parses JSON text into a spec struct; a type error or a missing field is reported with the path of
 /// the field and the document it belongs to (`vehicle.mass_t: invalid type: string "heavy", expected f64`).
 pub fn from_json<T: DeserializeOwned>(doc: &str, json: &str) -> Result<T> {
-    let de = &mut serde_json::Deserializer::from_str(json);
-    serde_path_to_error::deserialize(de).map_err(|e| issue(doc, e))
+    // the plain parse is the quick one; only a failed one is parsed again for the field's path
+    serde_json::from_str(json).or_else(|_| {
+        let de = &mut serde_json::Deserializer::from_str(json);
+        serde_path_to_error::deserialize(de).map_err(|e| issue(doc, e))
+    })
 }
 
 /// As [`from_json`], from a parsed JSON value.
 pub fn from_value<T: DeserializeOwned>(doc: &str, value: &serde_json::Value) -> Result<T> {
-    serde_path_to_error::deserialize(value).map_err(|e| issue(doc, e))
+    T::deserialize(value).or_else(|_| serde_path_to_error::deserialize(value).map_err(|e| issue(doc, e)))
 }
 
 fn issue(doc: &str, e: serde_path_to_error::Error<serde_json::Error>) -> Error {
