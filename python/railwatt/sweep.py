@@ -265,10 +265,15 @@ def _profile_bytes(profile):
 
 def run_chunk(chunk_id: int, sweep: dict, src: str, ids, indicators, threads: int = 1) -> dict:
     """Runs one chunk in the core: its table as columns, a row per variant (an error row with its
-    message when it fails). The variants' documents are made here, so that workers share that work
-    too; each distinct document goes to the core once."""
-    import numpy as np
+    message when it fails). The variants are described here, so that workers share that work too."""
+    batch, failed = describe_chunk(sweep, src, ids)
+    return chunk_table(chunk_id, ids, failed, _core.batch(*batch, list(indicators), threads), indicators)
 
+
+def describe_chunk(sweep: dict, src: str, ids):
+    """The core's batch arguments for these variants (each distinct document once, as text; each
+    variant as references to them with the fields its axes set), and the variants that failed here
+    with their message."""
     base, names, combos = _prepared(sweep, src)
     texts, text_index, profiles, profile_index = [], {}, [], {}
 
@@ -299,8 +304,15 @@ def run_chunk(chunk_id: int, sweep: dict, src: str, ids, indicators, threads: in
         variants.append((ref(v["train"]), ref(v["topology"]), None if v["track"] is None else ref(v["track"]),
                          None if v["profile"] is None else profile(v["profile"]),
                          (text(v["plan_options"]), []), (text(v["options"]), [])))
-    errors, values, durations = _core.batch(texts, profiles, variants, list(indicators), threads)
-    values = np.frombuffer(values, dtype="<f8").reshape(len(variants), len(indicators))
+    return (texts, profiles, variants), failed
+
+
+def chunk_table(chunk_id: int, ids, failed: dict, result, indicators) -> dict:
+    """A chunk's table as columns, from the core's result for the variants not in `failed`."""
+    import numpy as np
+
+    errors, values, durations = result
+    values = np.frombuffer(values, dtype="<f8").reshape(len(errors), len(indicators))
     n = len(ids)
     status, error = [], []
     table = np.full((n, len(indicators)), np.nan)
@@ -377,13 +389,31 @@ def run_sweep(sweep, out_dir, workers: int = 2, scheduler: str | None = None, in
 
     combos_by_id = dict(enumerate(combos))
     if in_process:
-        for c in todo:
-            ids = chunks[c]
-            cols = run_chunk(c, doc, src, ids, indicators, threads=max(1, workers))
-            _write_part(out, c, cols, names, combos_by_id)
-            report(len(ids))
+        # one thread runs the core (GIL released, `workers` threads) on one chunk while this one
+        # describes the next and writes the last, so that the core does not wait for Python; parts
+        # are written in order, by this thread only
+        from concurrent.futures import ThreadPoolExecutor
+
+        def finish(c, failed, fut):
+            _write_part(out, c, chunk_table(c, chunks[c], failed, fut.result(), indicators), names, combos_by_id)
+            report(len(chunks[c]))
             if on_chunk:
                 on_chunk(c)
+
+        with ThreadPoolExecutor(max_workers=1) as ex:
+            pending = None  # (chunk, its failed variants, the core's future)
+            try:
+                for c in todo:
+                    batch, failed = describe_chunk(doc, src, chunks[c])
+                    done, pending = pending, (c, failed, ex.submit(_core.batch, *batch, list(indicators), max(1, workers)))
+                    if done:
+                        finish(*done)
+                done, pending = pending, None
+                if done:
+                    finish(*done)
+            finally:
+                if pending:
+                    pending[2].cancel()
     else:
         from distributed import Client, LocalCluster, as_completed
 
