@@ -1,11 +1,12 @@
 //! railwatt-core: the physics of railwatt, free of I/O.
 //!
-//! `spec` (file-shaped input, validated) -> `Model::compile` -> `simulate` -> `Results`.
+//! `spec` (file-shaped input, validated) -> `Model::compile` -> `simulate` -> `Results`; `batch` runs
+//! the variants of a parameter study.
 
+pub mod batch;
 pub mod chain;
 pub mod component;
 pub mod control;
-pub mod batch;
 pub mod error;
 pub mod map;
 pub mod numeric;
