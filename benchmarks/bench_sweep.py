@@ -37,10 +37,13 @@ def measure(sweep, **kw):
 def main():
     from distributed import LocalCluster
 
-    for name, sweep in (("simulation only", SIM_ONLY), ("plan + simulate", PLAN_SIM)):
+    sweeps = (("simulation only", SIM_ONLY), ("plan + simulate", PLAN_SIM))
+    # in-process first: a closed Dask cluster's processes may still be winding down for a while
+    for name, sweep in sweeps:
         for workers in (1, 2):
             r = measure(sweep, workers=workers, in_process=True)
             print(f"{name:16s} in-process, {workers} thread(s):  {r:8.1f} variants/s")
+    for name, sweep in sweeps:
         for workers in (1, 2):
             r = measure(sweep, workers=workers)
             print(f"{name:16s} Dask local, {workers} worker(s):  {r:8.1f} variants/s (cluster started for the sweep)")
