@@ -23,15 +23,20 @@ pub struct State {
     pub rheostat_w: f64,
     /// Slope dF/dc of the cooling fixed point seen last, to start the next solve.
     pub cooling_slope: f64,
+    /// Cooling demand of the solve before the last one (W): with the last one, the trend that
+    /// starts the next solve.
+    cooling_before_w: f64,
+    /// Inputs of the last solve (see [`Inputs`]).
+    last_inputs: Option<Inputs>,
     /// Iterations of the cooling loop in the last solve.
     pub iterations: u32,
     /// Whether the cooling loop met its tolerance in the last solve.
     pub converged: bool,
     /// Fixed-point residual `F(c) - c` of the last pass, W.
     cooling_residual: f64,
-    /// Inputs (bits of `p_ed`, `w_pu`, `dt`; `neutral`) of the last step that [`Chain::solve_limited`]
-    /// solved without reducing the braking; cleared by every other solve.
-    solved: Option<(u64, u64, u64, bool)>,
+    /// Inputs of the last step that [`Chain::solve_limited`] solved without reducing the braking;
+    /// cleared by every other solve.
+    solved: Option<Inputs>,
     /// The split between traction groups (with load distribution or switch-off).
     pub split: Split,
     /// Motor + inverter losses the same step would have with all groups on, W.
@@ -50,6 +55,13 @@ const COOL_TOL_ABS: f64 = 1e-6;
 const COOL_TOL_REL: f64 = 1e-9;
 const COOL_MAX_ITER: u32 = 60;
 
+/// The inputs of a solve: the bits of `p_ed`, `w_pu` and `dt`, and `neutral`.
+type Inputs = (u64, u64, u64, bool);
+
+fn inputs(p_ed: f64, w_pu: f64, dt: f64, neutral: bool) -> Inputs {
+    (p_ed.to_bits(), w_pu.to_bits(), dt.to_bits(), neutral)
+}
+
 /// The cooling loop's tolerance for a solve at `p_ed` started from the cooling demand `c0`.
 #[inline(always)]
 fn cooling_tolerance(p_ed: f64, c0: f64) -> f64 {
@@ -67,6 +79,8 @@ impl Chain {
             p_out: vec![0.0; self.nodes.len()],
             cooling_w: 0.0,
             cooling_slope: 0.0,
+            cooling_before_w: 0.0,
+            last_inputs: None,
             unserved_w: 0.0,
             rheostat_w: 0.0,
             iterations: 0,
@@ -141,14 +155,16 @@ impl Chain {
     /// cooling demand, pass once through the same blocks with the same values and stop there, so
     /// the result is the same to the bit.
     pub fn solve_limited(&self, st: &mut State, p_ed: f64, w_pu: f64, neutral: bool, dt: f64) -> Option<f64> {
-        let key = (p_ed.to_bits(), w_pu.to_bits(), dt.to_bits(), neutral);
+        let key = inputs(p_ed, w_pu, dt, neutral);
         if self.reuse_repeated_steps
             && st.solved == Some(key)
             && self.storages.is_empty()
             && st.converged
             && st.cooling_residual.abs() <= cooling_tolerance(p_ed, st.cooling_w)
         {
+            // what a solve would leave besides the passes' values
             st.iterations = 1;
+            st.cooling_before_w = st.cooling_w;
             return Some(p_ed);
         }
         if self.solve(st, p_ed, w_pu, neutral, dt) {
@@ -177,6 +193,9 @@ impl Chain {
     /// caller must reduce the electrodynamic braking.
     pub fn solve(&self, st: &mut State, p_ed: f64, w_pu: f64, neutral: bool, dt: f64) -> bool {
         st.solved = None;
+        let key = inputs(p_ed, w_pu, dt, neutral);
+        let repeat = st.last_inputs == Some(key);
+        st.last_inputs = Some(key);
         for (u, unit) in self.storages.iter().enumerate() {
             st.storage_limits[u] = unit.model.limits(&st.storage[u], dt);
         }
@@ -209,41 +228,52 @@ impl Chain {
         for &(i, p) in &self.cooled_fixed {
             cool_fixed += p * st.p_out[i].abs();
         }
-        // secant iteration on r(c) = F(c) - c, started from the last step's value and, for the
-        // first update, the last step's slope dF/dc
+        // started from the trend of the last two solves (the last one's value for the same inputs
+        // again): on a ramp of braking or traction this meets the tolerance in two passes where the
+        // last value alone needs three. Where the trend's demand is too low for the DC link to
+        // absorb the braking, from the last value.
         let tol = cooling_tolerance(p_ed, st.cooling_w);
-        let mut c = st.cooling_w.max(0.0);
+        let last = st.cooling_w;
+        let trend = if repeat { last } else { (2.0 * last - st.cooling_before_w).max(0.0) };
+        st.cooling_before_w = last;
+        if self.cooling_loop(st, trend, cool_fixed, tol, w_pu, neutral, dt).is_ok() {
+            return true;
+        }
+        trend != last.max(0.0) && self.cooling_loop(st, last.max(0.0), cool_fixed, tol, w_pu, neutral, dt).is_ok()
+    }
+
+    /// Secant iteration on r(c) = F(c) - c from `c`, the first update with the slope dF/dc seen
+    /// last. Converged or not, the state holds the last pass, consistent with the cooling demand it
+    /// used.
+    #[allow(clippy::too_many_arguments)]
+    fn cooling_loop(&self, st: &mut State, mut c: f64, cool_fixed: f64, tol: f64, w_pu: f64, neutral: bool, dt: f64) -> Result<(), Overload> {
         let mut prev: Option<(f64, f64)> = None;
         st.converged = false;
         for it in 1..=COOL_MAX_ITER {
             st.cooling_w = c;
-            let f = match self.pass(st, w_pu, neutral, cool_fixed, dt) {
-                Ok(f) => f,
-                Err(Overload) => return false,
-            };
+            let f = self.pass(st, w_pu, neutral, cool_fixed, dt)?;
             st.iterations = it;
             let r = f - c;
             st.cooling_residual = r;
+            // slope of F from the secant, kept for the next step
+            if let Some((cp, rp)) = prev {
+                let slope = 1.0 + (r - rp) / (c - cp);
+                if slope.is_finite() && slope < 1.0 {
+                    st.cooling_slope = slope;
+                }
+            }
             if r.abs() <= tol {
                 st.converged = true;
                 break;
             }
             let next = match prev {
-                Some((cp, rp)) if (r - rp).abs() > 0.0 => {
-                    // slope of F from the secant, kept for the next step
-                    let slope = 1.0 + (r - rp) / (c - cp);
-                    if slope.is_finite() && slope < 1.0 {
-                        st.cooling_slope = slope;
-                    }
-                    c - r * (c - cp) / (r - rp)
-                }
+                Some((cp, rp)) if (r - rp).abs() > 0.0 => c - r * (c - cp) / (r - rp),
                 _ => c + r / (1.0 - st.cooling_slope),
             };
             prev = Some((c, r));
             c = if next.is_finite() && next >= 0.0 { next } else { f };
         }
-        // converged or not, the state holds the last pass, consistent with the cooling demand it used
-        true
+        Ok(())
     }
 
     /// Motors and inverters as traction groups: the control's split, and the all-on reference.
