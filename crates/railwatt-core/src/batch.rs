@@ -3,8 +3,8 @@
 //! A batch holds each distinct document once, as JSON text; a variant names its documents by index
 //! and lists the fields its axes set. Each base is parsed once; a variant's documents are the
 //! parsed base with its fields set. Planning is done once per distinct set of planner inputs and
-//! shared, a profile is prepared once per smoothing. Every variant is computed on its own, so the
-//! results do not depend on the number of threads.
+//! shared, and each trajectory (a plan's or a profile's) is prepared once per smoothing. Every
+//! variant is computed on its own, so the results do not depend on the number of threads.
 
 use crate::error::{Error, Result};
 use crate::planner::{Plan, PlanOptions};
@@ -108,50 +108,63 @@ fn run_in_pool(batch: &Batch) -> Vec<Result<Outcome>> {
         })
         .collect();
 
-    // a profile prepared once per smoothing
-    let mut profile_keys: Vec<(usize, spec::Smoothing)> = Vec::new();
-    for (v, s) in batch.variants.iter().zip(&specs) {
-        if let (None, Some(p), Ok(s)) = (&v.track, v.profile, s) {
-            if !profile_keys.contains(&(p, s.options.smoothing)) {
-                profile_keys.push((p, s.options.smoothing));
+    // each distinct trajectory (a plan's or a profile's, with a smoothing) prepared once
+    let sources: Vec<Option<(Source, spec::Smoothing)>> = batch
+        .variants
+        .iter()
+        .zip(&specs)
+        .zip(&keys)
+        .map(|((v, s), key)| {
+            let smoothing = s.as_ref().ok()?.options.smoothing;
+            match key {
+                Some(k) => Some((Source::Plan(*first.get(k.as_str())?), smoothing)),
+                None => Some((Source::Profile(v.profile?), smoothing)),
             }
+        })
+        .collect();
+    let mut distinct: Vec<(Source, spec::Smoothing)> = Vec::new();
+    for s in sources.iter().flatten() {
+        if !distinct.contains(s) {
+            distinct.push(*s);
         }
     }
-    let trajectories: Vec<Result<Trajectory>> = profile_keys
+    let trajectories: Vec<Result<(Trajectory, Option<f64>)>> = distinct
         .par_iter()
-        .map(|&(p, smoothing)| match batch.profiles.get(p) {
-            Some(profile) => Trajectory::from_spec(profile, smoothing),
-            None => Err(Error::Simulation(format!("the batch has no profile {p}"))),
+        .map(|&(source, smoothing)| match source {
+            Source::Plan(i) => {
+                let plan = plans.get(&i).ok_or_else(|| Error::Simulation("a plan was not made".into()))?;
+                let plan = plan.as_ref().map_err(Clone::clone)?;
+                Ok((Trajectory::from_spec(&plan.to_profile(), smoothing)?, Some(plan.summary().duration_s)))
+            }
+            Source::Profile(p) => match batch.profiles.get(p) {
+                Some(profile) => Ok((Trajectory::from_spec(profile, smoothing)?, None)),
+                None => Err(Error::Simulation(format!("the batch has no profile {p}"))),
+            },
         })
         .collect();
 
-    batch
-        .variants
+    specs
         .par_iter()
-        .zip(specs.par_iter())
-        .zip(keys.par_iter())
-        .map(|((v, s), key)| -> Result<Outcome> {
+        .zip(sources.par_iter())
+        .map(|(s, source)| -> Result<Outcome> {
             let s = s.as_ref().map_err(Clone::clone)?;
-            let model = Model::compile(&s.train, &s.topology, &s.options)?;
-            let (results, plan_duration_s) = match key {
-                Some(k) => {
-                    let plan = first.get(k.as_str()).and_then(|i| plans.get(i)).ok_or_else(|| Error::Simulation("a plan was not made".into()))?;
-                    let plan = plan.as_ref().map_err(Clone::clone)?;
-                    let traj = Trajectory::from_spec(&plan.to_profile(), s.options.smoothing)?;
-                    (simulate_recorded(&model, &traj, false)?, Some(plan.summary().duration_s))
-                }
-                None => {
-                    let Some(p) = v.profile else {
-                        return Err(Error::spec("profile", "", "a variant needs a track or a profile"));
-                    };
-                    let j = profile_keys.iter().position(|k| *k == (p, s.options.smoothing)).unwrap_or(usize::MAX);
-                    let traj = trajectories.get(j).ok_or_else(|| Error::Simulation("a profile was not prepared".into()))?;
-                    (simulate_recorded(&model, traj.as_ref().map_err(Clone::clone)?, false)?, None)
-                }
+            let Some(source) = source else {
+                return Err(Error::spec("profile", "", "a variant needs a track or a profile"));
             };
-            Ok(Outcome { indicators: results.summary.indicators(&batch.indicators), plan_duration_s })
+            let j = distinct.iter().position(|d| d == source).unwrap_or(usize::MAX);
+            let (traj, plan_duration_s) = trajectories.get(j).ok_or_else(|| Error::Simulation("a trajectory was not prepared".into()))?.as_ref().map_err(Clone::clone)?;
+            let model = Model::compile(&s.train, &s.topology, &s.options)?;
+            let results = simulate_recorded(&model, traj, false)?;
+            Ok(Outcome { indicators: results.summary.indicators(&batch.indicators), plan_duration_s: *plan_duration_s })
         })
         .collect()
+}
+
+/// Where a variant's trajectory comes from: the plan made for variant `i`, or the batch's profile.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Source {
+    Plan(usize),
+    Profile(usize),
 }
 
 /// The planner's inputs of a variant, as a key (`None`: simulated from a profile).
