@@ -222,8 +222,8 @@ def variant_docs(base: dict, names, combo, docs: _Docs, where: str) -> dict:
         return docs.text(*kind), doc_axes.get(head, [])
 
     v = {"train": doc("train", ("trains", g["train"], library.DEFAULT_TRAIN))}
-    set_topology = [json.loads(x) for p, x in v["train"][1] if p == "topology"]
-    train_topology = set_topology[-1] if set_topology else _train_topology(v["train"][0])
+    axes = dict(zip(names, combo))
+    train_topology = axes["train.topology"] if "train.topology" in axes else _train_topology(v["train"][0])
     topo_name = g["topology"] or train_topology or library.DEFAULT_TOPOLOGY
     v["topology"] = doc("topology", ("topologies", topo_name, library.DEFAULT_TOPOLOGY))
     if g["profile"] is None:

@@ -81,59 +81,41 @@ fn run_in_pool(batch: &Batch) -> Vec<Result<Outcome>> {
     let bases: Vec<std::result::Result<Value, String>> = batch.texts.par_iter().map(|t| serde_json::from_str(t).map_err(|e| e.to_string())).collect();
     let specs: Vec<Result<Specs>> = batch.variants.par_iter().map(|v| parse(&bases, v)).collect();
 
-    // the planner's inputs of each planned variant, as a key; a plan per distinct key
-    let keys: Vec<Option<String>> = batch.variants.iter().zip(&specs).map(|(v, s)| plan_key(v, s.as_ref().ok()?)).collect();
-    let mut first: HashMap<&str, usize> = HashMap::new();
-    for (i, k) in keys.iter().enumerate() {
-        if let Some(k) = k {
-            first.entry(k.as_str()).or_insert(i);
-        }
-    }
-    let planned: Vec<usize> = {
-        let mut p: Vec<usize> = first.values().copied().collect();
-        p.sort_unstable();
-        p
-    };
-    let plans: HashMap<usize, Result<Plan>> = planned
-        .par_iter()
-        .map(|&i| {
-            let plan = match &specs[i] {
-                Ok(s) => match &s.track {
-                    Some(track) => crate::plan_specs(&s.train, track, &s.plan_options, Some((&s.topology, &s.options))),
-                    None => Err(Error::Simulation("a planned variant without a track".into())),
-                },
-                Err(e) => Err(e.clone()),
-            };
-            (i, plan)
-        })
-        .collect();
-
-    // each distinct trajectory (a plan's or a profile's, with a smoothing) prepared once
-    let sources: Vec<Option<(Source, spec::Smoothing)>> = batch
+    // a plan per distinct set of planner inputs, and a trajectory per distinct source (a plan or a
+    // profile) and smoothing; each variant's trajectory by index
+    let mut plan_index: HashMap<String, usize> = HashMap::new();
+    let mut to_plan: Vec<(&Specs, &TrackSpec)> = Vec::new();
+    let mut sources: Vec<(Source, spec::Smoothing)> = Vec::new();
+    let trajectory_of: Vec<Option<usize>> = batch
         .variants
         .iter()
         .zip(&specs)
-        .zip(&keys)
-        .map(|((v, s), key)| {
-            let smoothing = s.as_ref().ok()?.options.smoothing;
-            match key {
-                Some(k) => Some((Source::Plan(*first.get(k.as_str())?), smoothing)),
-                None => Some((Source::Profile(v.profile?), smoothing)),
-            }
+        .map(|(v, s)| {
+            let s = s.as_ref().ok()?;
+            let source = match (&s.track, &v.track) {
+                (Some(track), Some(track_ref)) => {
+                    let j = *plan_index.entry(plan_key(v, track_ref, s)).or_insert_with(|| {
+                        to_plan.push((s, track));
+                        to_plan.len() - 1
+                    });
+                    Source::Plan(j)
+                }
+                _ => Source::Profile(v.profile?),
+            };
+            let key = (source, s.options.smoothing);
+            Some(sources.iter().position(|k| *k == key).unwrap_or_else(|| {
+                sources.push(key);
+                sources.len() - 1
+            }))
         })
         .collect();
-    let mut distinct: Vec<(Source, spec::Smoothing)> = Vec::new();
-    for s in sources.iter().flatten() {
-        if !distinct.contains(s) {
-            distinct.push(*s);
-        }
-    }
-    let trajectories: Vec<Result<(Trajectory, Option<f64>)>> = distinct
+    let plans: Vec<Result<Plan>> =
+        to_plan.par_iter().map(|(s, track)| crate::plan_specs(&s.train, track, &s.plan_options, Some((&s.topology, &s.options)))).collect();
+    let trajectories: Vec<Result<(Trajectory, Option<f64>)>> = sources
         .par_iter()
         .map(|&(source, smoothing)| match source {
-            Source::Plan(i) => {
-                let plan = plans.get(&i).ok_or_else(|| Error::Simulation("a plan was not made".into()))?;
-                let plan = plan.as_ref().map_err(Clone::clone)?;
+            Source::Plan(j) => {
+                let plan = plans[j].as_ref().map_err(Clone::clone)?;
                 Ok((Trajectory::from_spec(&plan.to_profile(), smoothing)?, Some(plan.summary().duration_s)))
             }
             Source::Profile(p) => match batch.profiles.get(p) {
@@ -145,14 +127,13 @@ fn run_in_pool(batch: &Batch) -> Vec<Result<Outcome>> {
 
     specs
         .par_iter()
-        .zip(sources.par_iter())
-        .map(|(s, source)| -> Result<Outcome> {
+        .zip(trajectory_of.par_iter())
+        .map(|(s, t)| -> Result<Outcome> {
             let s = s.as_ref().map_err(Clone::clone)?;
-            let Some(source) = source else {
+            let Some(t) = t else {
                 return Err(Error::spec("profile", "", "a variant needs a track or a profile"));
             };
-            let j = distinct.iter().position(|d| d == source).unwrap_or(usize::MAX);
-            let (traj, plan_duration_s) = trajectories.get(j).ok_or_else(|| Error::Simulation("a trajectory was not prepared".into()))?.as_ref().map_err(Clone::clone)?;
+            let (traj, plan_duration_s) = trajectories[*t].as_ref().map_err(Clone::clone)?;
             let model = Model::compile(&s.train, &s.topology, &s.options)?;
             let results = simulate_recorded(&model, traj, false)?;
             Ok(Outcome { indicators: results.summary.indicators(&batch.indicators), plan_duration_s: *plan_duration_s })
@@ -160,59 +141,55 @@ fn run_in_pool(batch: &Batch) -> Vec<Result<Outcome>> {
         .collect()
 }
 
-/// Where a variant's trajectory comes from: the plan made for variant `i`, or the batch's profile.
+/// Where a variant's trajectory comes from: a plan of the batch, or one of its profiles.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Source {
     Plan(usize),
     Profile(usize),
 }
 
-/// The planner's inputs of a variant, as a key (`None`: simulated from a profile).
-fn plan_key(v: &Variant, s: &Specs) -> Option<String> {
-    let track = v.track.as_ref()?;
-    Some(if crate::planned_through_chain(&s.plan_options) {
-        // planned through the chain: every document counts
+/// The planner's inputs of a planned variant, as a key: the vehicle, the track and the planner
+/// options, or every document when it is planned through the chain.
+fn plan_key(v: &Variant, track: &DocRef, s: &Specs) -> String {
+    if crate::planned_through_chain(&s.plan_options) {
         format!("{:?}", (&v.train, &v.topology, &v.options, track, &v.plan_options))
     } else {
-        let vehicle = serde_json::to_string(&s.train.vehicle).unwrap_or_default();
-        format!("{vehicle}\u{0}{:?}", (track, &v.plan_options))
-    })
+        format!("{:?}", (&s.train.vehicle, track, &v.plan_options))
+    }
 }
 
 /// A variant's documents, parsed; every problem found in any of them is reported.
 fn parse(bases: &[std::result::Result<Value, String>], v: &Variant) -> Result<Specs> {
     let mut issues = Vec::new();
-    let mut typed = |name: &str, r: &DocRef| -> Option<Value> {
-        document(bases, name, r).map_err(|e| issues.extend(e.issues().to_vec())).ok()
-    };
-    let values = (typed("train", &v.train), typed("topology", &v.topology), v.track.as_ref().map(|r| typed("track", r)), typed("options", &v.plan_options), typed("options", &v.options));
-    fn to<T: serde::de::DeserializeOwned>(name: &str, value: Option<Value>, issues: &mut Vec<crate::SpecIssue>) -> Option<T> {
-        spec::from_value(name, &value?).map_err(|e| issues.extend(e.issues().to_vec())).ok()
-    }
-    let train = to::<TrainSpec>("train", values.0, &mut issues);
-    let topology = to::<TopologySpec>("topology", values.1, &mut issues);
-    // None: no track; Some(None): a track that failed
-    let track = values.2.map(|t| to::<TrackSpec>("track", t, &mut issues));
-    let plan_options = to::<PlanOptions>("options", values.3, &mut issues);
-    let options = to::<SimulationOptions>("options", values.4, &mut issues);
-    match (train, topology, track, plan_options, options) {
-        (Some(train), Some(topology), None, Some(plan_options), Some(options)) => Ok(Specs { train, topology, track: None, plan_options, options }),
-        (Some(train), Some(topology), Some(Some(track)), Some(plan_options), Some(options)) => {
-            Ok(Specs { train, topology, track: Some(track), plan_options, options })
+    let train = document(bases, "train", &v.train, &mut issues);
+    let topology = document(bases, "topology", &v.topology, &mut issues);
+    // None: no track; Some(None): a track with problems
+    let track = v.track.as_ref().map(|r| document(bases, "track", r, &mut issues));
+    let plan_options = document(bases, "options", &v.plan_options, &mut issues);
+    let options = document(bases, "options", &v.options, &mut issues);
+    match (train, topology, plan_options, options) {
+        (Some(train), Some(topology), Some(plan_options), Some(options)) if issues.is_empty() => {
+            Ok(Specs { train, topology, track: track.flatten(), plan_options, options })
         }
         _ => Err(Error::Spec(issues)),
     }
 }
 
-/// A variant's document as a JSON value: its base, with its fields set.
-fn document(bases: &[std::result::Result<Value, String>], name: &str, r: &DocRef) -> Result<Value> {
-    let base = match bases.get(r.base) {
-        Some(Ok(v)) => v,
-        Some(Err(e)) => return Err(Error::spec(name, "", format!("not valid JSON: {e}"))),
-        None => return Err(Error::spec(name, "", format!("the batch has no document {}", r.base))),
+/// A variant's document: its base with its fields set, parsed (its problems go to `issues`).
+fn document<T: serde::de::DeserializeOwned>(bases: &[std::result::Result<Value, String>], name: &str, r: &DocRef, issues: &mut Vec<crate::SpecIssue>) -> Option<T> {
+    let parsed = match bases.get(r.base) {
+        Some(Ok(base)) if r.set.is_empty() => spec::from_value(name, base),
+        Some(Ok(base)) => with_fields(base, name, &r.set).and_then(|doc| spec::from_value(name, &doc)),
+        Some(Err(e)) => Err(Error::spec(name, "", format!("not valid JSON: {e}"))),
+        None => Err(Error::spec(name, "", format!("the batch has no document {}", r.base))),
     };
+    parsed.map_err(|e| issues.extend(e.issues().to_vec())).ok()
+}
+
+/// A copy of `base` with each `(path, JSON value)` set.
+fn with_fields(base: &Value, name: &str, set: &[(String, String)]) -> Result<Value> {
     let mut doc = base.clone();
-    for (path, text) in &r.set {
+    for (path, text) in set {
         let value: Value = serde_json::from_str(text).map_err(|e| Error::spec(name, path.clone(), format!("not a JSON value: {e}")))?;
         set_path(&mut doc, path, value).map_err(|m| Error::spec(name, path.clone(), m))?;
     }

@@ -1,4 +1,5 @@
-//! Root finding shared by the chain solver (catenary receptivity) and the planner (timetable fits).
+//! Root finding shared by the chain solver (catenary receptivity, braking the DC link can absorb,
+//! inverse of a block) and the planner (timetable fits, feasible speeds).
 
 /// Regula falsi, Illinois variant, for a root of `g` between `a` and `b`, where `ga = g(a)` and
 /// `gb = g(b)` have opposite signs (either end may be the larger). When the same end is kept twice
@@ -51,9 +52,39 @@ pub fn illinois<E>(
     Ok(x)
 }
 
+/// Bisection between `good`, where `ok` holds, and `bad`, where it does not (either may be the
+/// larger): halves the interval until it is no wider than `width`, or `max_iter` times, and returns
+/// the end where `ok` holds.
+pub fn bisect(mut good: f64, mut bad: f64, width: f64, max_iter: usize, mut ok: impl FnMut(f64) -> bool) -> f64 {
+    for _ in 0..max_iter {
+        if (good - bad).abs() <= width {
+            break;
+        }
+        let m = 0.5 * (good + bad);
+        if ok(m) {
+            good = m;
+        } else {
+            bad = m;
+        }
+    }
+    good
+}
+
 #[cfg(test)]
 mod tests {
-    use super::illinois;
+    use super::{bisect, illinois};
+
+    #[test]
+    fn bisection_ends_on_the_side_that_holds() {
+        // the largest x with x^2 <= 2, from either side
+        let x = bisect(0.0, 2.0, 1e-12, 100, |x| x * x <= 2.0);
+        assert!(x * x <= 2.0 && (x - 2f64.sqrt()).abs() < 1e-11);
+        let y = bisect(2.0, 0.0, 1e-12, 100, |x| x * x >= 2.0);
+        assert!(y * y >= 2.0 && (y - 2f64.sqrt()).abs() < 1e-11);
+        // the iteration limit: 4 halvings of [0, 1]
+        assert_eq!(bisect(0.0, 1.0, 0.0, 4, |_| true), 0.9375);
+    }
+
 
     #[test]
     fn finds_roots_of_curved_functions() {

@@ -77,8 +77,10 @@ fn run_summary(t: &railwatt_core::spec::TrainSpec, o: &SimulationOptions) -> rai
     run(t, &topology("T01"), &example_profile(), o).summary
 }
 
+/// A plan is shared between variants whose planner inputs agree (the transformer is none, the mass
+/// is one): each planned variant is still the run of its own documents, to the bit.
 #[test]
-fn planned_variants_share_a_plan_when_the_planner_inputs_agree() {
+fn planned_variants_are_their_own_runs() {
     let track = serde_json::to_string(&regional_140()).unwrap();
     let planned = |train: DocRef| Variant { train, topology: DocRef::new(1), track: Some(DocRef::new(3)), profile: None, plan_options: DocRef::new(4), options: DocRef::new(2) };
     let b = Batch {
@@ -93,15 +95,17 @@ fn planned_variants_share_a_plan_when_the_planner_inputs_agree() {
         indicators: indicators(),
     };
     let out = batch::run(&b, 2);
-    let direct = railwatt_core::plan_and_simulate_documents(&b.texts[0], &b.texts[1], &track, &b.texts[4], "{}").unwrap();
-    let first = out[0].as_ref().unwrap();
-    assert_eq!(first.indicators[0].to_bits(), direct.1.summary.energy_pantograph_net_kwh.to_bits());
-    assert_eq!(first.plan_duration_s, Some(direct.0.summary().duration_s));
-    // the transformer is no planner input: the same plan; the mass is one: a plan of its own that
-    // keeps to the same timetable
-    let d = |i: usize| out[i].as_ref().unwrap().plan_duration_s.unwrap();
-    assert_eq!(d(1), d(0));
-    assert!(out[1].as_ref().unwrap().indicators[0] > first.indicators[0]);
-    assert!((d(2) - d(0)).abs() < 5.0 && out[2].as_ref().unwrap().indicators[0] > first.indicators[0]);
+    let mut idle = serde_json::from_str::<serde_json::Value>(&b.texts[0]).unwrap();
+    idle["components"]["transformer"]["p_idle_kw"] = 40.into();
+    let mut heavy = serde_json::from_str::<serde_json::Value>(&b.texts[0]).unwrap();
+    heavy["vehicle"]["mass_t"] = 140.into();
+    for (i, train) in [(0, b.texts[0].clone()), (1, idle.to_string()), (2, heavy.to_string())] {
+        let (plan, results) = railwatt_core::plan_and_simulate_documents(&train, &b.texts[1], &track, &b.texts[4], "{}").unwrap();
+        let got = out[i].as_ref().unwrap();
+        assert_eq!(got.indicators[0].to_bits(), results.summary.energy_pantograph_net_kwh.to_bits(), "variant {i}");
+        assert_eq!(got.plan_duration_s, Some(plan.summary().duration_s), "variant {i}");
+    }
+    let e = |i: usize| out[i].as_ref().unwrap().indicators[0];
+    assert!(e(1) > e(0) && e(2) > e(0), "more idle losses and more mass cost energy");
     assert!(out[3].as_ref().unwrap_err().to_string().contains("no element [99] here"));
 }

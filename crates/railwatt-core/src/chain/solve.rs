@@ -34,9 +34,8 @@ pub struct State {
     pub converged: bool,
     /// Fixed-point residual `F(c) - c` of the last pass, W.
     cooling_residual: f64,
-    /// Inputs of the last step that [`Chain::solve_limited`] solved without reducing the braking;
-    /// cleared by every other solve.
-    solved: Option<Inputs>,
+    /// Whether the last solve was [`Chain::solve_limited`]'s, without reducing the braking.
+    unlimited: bool,
     /// The split between traction groups (with load distribution or switch-off).
     pub split: Split,
     /// Motor + inverter losses the same step would have with all groups on, W.
@@ -86,7 +85,7 @@ impl Chain {
             iterations: 0,
             converged: true,
             cooling_residual: 0.0,
-            solved: None,
+            unlimited: false,
             split: Split::OFF,
             traction_loss_all_on_w: 0.0,
             storage: self.storages.iter().map(|u| u.model.initial()).collect(),
@@ -157,7 +156,8 @@ impl Chain {
     pub fn solve_limited(&self, st: &mut State, p_ed: f64, w_pu: f64, neutral: bool, dt: f64) -> Option<f64> {
         let key = inputs(p_ed, w_pu, dt, neutral);
         if self.reuse_repeated_steps
-            && st.solved == Some(key)
+            && st.unlimited
+            && st.last_inputs == Some(key)
             && self.storages.is_empty()
             && st.converged
             && st.cooling_residual.abs() <= cooling_tolerance(p_ed, st.cooling_w)
@@ -168,22 +168,11 @@ impl Chain {
             return Some(p_ed);
         }
         if self.solve(st, p_ed, w_pu, neutral, dt) {
-            st.solved = Some(key);
+            st.unlimited = true;
             return Some(p_ed);
         }
-        let (mut lo, mut hi) = (p_ed, 0.0);
-        for _ in 0..200 {
-            let mid = 0.5 * (lo + hi);
-            if self.solve(st, mid, w_pu, neutral, dt) {
-                hi = mid;
-            } else {
-                lo = mid;
-            }
-            if hi - lo <= 1e-9 * p_ed.abs() {
-                break;
-            }
-        }
-        self.solve(st, hi, w_pu, neutral, dt).then_some(hi)
+        let p = crate::numeric::bisect(0.0, p_ed, 1e-9 * p_ed.abs(), 200, |p| self.solve(st, p, w_pu, neutral, dt));
+        self.solve(st, p, w_pu, neutral, dt).then_some(p)
     }
 
     /// Solves the step for the electrodynamic power `p_ed` (W) at the wheel at normalised motor speed
@@ -192,7 +181,7 @@ impl Chain {
     /// regenerated power (no receptive catenary, storage full, rheostat missing or saturated): the
     /// caller must reduce the electrodynamic braking.
     pub fn solve(&self, st: &mut State, p_ed: f64, w_pu: f64, neutral: bool, dt: f64) -> bool {
-        st.solved = None;
+        st.unlimited = false;
         let key = inputs(p_ed, w_pu, dt, neutral);
         let repeat = st.last_inputs == Some(key);
         st.last_inputs = Some(key);

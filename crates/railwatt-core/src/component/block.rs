@@ -47,19 +47,7 @@ impl Block {
     /// bisection (the block is monotone): the largest `p` found with `eval(p) <= target`, to 1e-10 of
     /// the target.
     pub fn invert(&self, target: f64, lo: f64, hi: f64, w_pu: f64) -> f64 {
-        let (mut lo, mut hi) = (lo, hi);
-        for _ in 0..200 {
-            let mid = 0.5 * (lo + hi);
-            if self.eval(mid, w_pu) > target {
-                hi = mid;
-            } else {
-                lo = mid;
-            }
-            if hi - lo <= 1e-10 * (1.0 + target.abs()) {
-                break;
-            }
-        }
-        lo
+        crate::numeric::bisect(lo, hi, 1e-10 * (1.0 + target.abs()), 200, |p| self.eval(p, w_pu) <= target)
     }
 
     /// Efficiency seen at this operating point (for reporting).

@@ -30,6 +30,7 @@
 use super::line::{Line, SectionGrid};
 use super::section::{Drive, Driver, SectionRun};
 use crate::error::{Error, Result};
+use crate::numeric::bisect;
 use crate::simulate::Model;
 use crate::vehicle::{Vehicle, G};
 use serde::{Deserialize, Serialize};
@@ -220,23 +221,9 @@ fn feasible(driver: &Driver, g: &SectionGrid, u: &[f64], lo: &[f64], hi: &[f64])
         let (l, h) = (a[k], b[k].max(a[k]));
         let up = |v: f64| reach(driver, g, u, k, v).highest >= next_a;
         let down = |v: f64| reach(driver, g, u, k, v).lowest <= next_b;
-        // bisection between `x` (not `ok`) and `y` (`ok`), ending on the `ok` side
-        let bisect = |mut x: f64, mut y: f64, ok: &dyn Fn(f64) -> bool| {
-            for _ in 0..80 {
-                if (y - x).abs() <= 1e-10 * (1.0 + y.abs()) {
-                    break;
-                }
-                let m = 0.5 * (x + y);
-                if ok(m) {
-                    y = m;
-                } else {
-                    x = m;
-                }
-            }
-            y
-        };
-        let fa = if up(l) { Some(l) } else if up(h) { Some(bisect(l, h, &up)) } else { None };
-        let fb = if down(h) { Some(h) } else if down(l) { Some(bisect(h, l, &down)) } else { None };
+        let width = 1e-10 * (1.0 + h);
+        let fa = if up(l) { Some(l) } else if up(h) { Some(bisect(h, l, width, 80, up)) } else { None };
+        let fb = if down(h) { Some(h) } else if down(l) { Some(bisect(l, h, width, 80, down)) } else { None };
         if let (Some(fa), Some(fb)) = (fa, fb) {
             if fa <= fb {
                 (a[k], b[k]) = (fa, fb);
