@@ -28,15 +28,19 @@ fn bench(c: &mut Criterion) {
         profiles: vec![prof.clone()],
         variants: (0..200)
             .map(|i| railwatt_core::batch::Variant {
-                train: railwatt_core::batch::DocRef { base: 0, set: vec![("components.transformer.p_idle_kw".into(), format!("{}", 1.0 + 2.0 * i as f64))] },
-                topology: railwatt_core::batch::DocRef::new(1),
-                track: None,
+                train: 0,
+                topology: Some(1),
                 profile: Some(0),
-                plan_options: railwatt_core::batch::DocRef::new(2),
-                options: railwatt_core::batch::DocRef::new(2),
+                overrides: vec![railwatt_core::Override {
+                    path: "train.components.transformer.p_idle_kw".into(),
+                    value: (1.0 + 2.0 * i as f64).into(),
+                    origin: String::new(),
+                }],
+                ..Default::default()
             })
             .collect(),
         indicators: vec!["energy_pantograph_net_kwh".into(), "wh_per_km".into()],
+        ..Default::default()
     };
     g.sample_size(10);
     g.bench_function("batch_200_one_thread", |bch| bch.iter(|| black_box(railwatt_core::batch::run(&b, 1).len())));

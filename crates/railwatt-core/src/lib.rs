@@ -22,56 +22,117 @@ pub use error::{Error, Result, SpecIssue};
 pub use profile::Trajectory;
 pub use results::{Columns, Results, Summary};
 pub use simulate::{simulate, simulate_profile, simulate_recorded, Model};
+pub use spec::case::{Case, CaseSpec, Override, Task};
 
-/// Simulates from JSON documents: the entry point of the bindings. Returns the results or the
-/// problems found, each naming its document and field.
+/// Runs a case: plans its track and simulates the plan, or simulates the given `profile` when the
+/// case has no track. Returns the plan (when planned) and the results, or every problem found in
+/// any of the case's documents.
+pub fn run_case(case: &CaseSpec, profile: Option<&spec::ProfileSpec>) -> Result<(Option<planner::Plan>, Results)> {
+    let task = if case.track.is_some() { Task::PlanAndSimulate } else { Task::Simulate };
+    let case = spec::case::resolve(case.docs(), task)?;
+    run_resolved(&case, profile)
+}
+
+/// Runs a resolved case (see [`run_case`]).
+pub fn run_resolved(case: &Case, profile: Option<&spec::ProfileSpec>) -> Result<(Option<planner::Plan>, Results)> {
+    run_checked(case, profile).map_err(|e| case.named(e))
+}
+
+fn run_checked(case: &Case, profile: Option<&spec::ProfileSpec>) -> Result<(Option<planner::Plan>, Results)> {
+    let topology = chosen_topology(case)?;
+    let (model, line) = (Model::compile(&case.train, topology, &case.options), case.track.as_ref().map(planner::compile_track));
+    let model = match (model, line) {
+        (Err(a), Some(Err(b))) => return Err(Error::Spec([a.issues(), b.issues()].concat())),
+        (Err(a), _) | (Ok(_), Some(Err(a))) => return Err(a),
+        (Ok(m), _) => m,
+    };
+    let (plan, mut results) = match (&case.track, profile) {
+        (Some(track), _) => {
+            let plan = plan_specs(&case.train, track, &case.plan_options, Some((topology, &case.options)))?;
+            let results = simulate_profile(&model, &plan.to_profile(), &case.options)?;
+            (Some(plan), results)
+        }
+        (None, Some(profile)) => (None, simulate_profile(&model, profile, &case.options)?),
+        (None, None) => return Err(Error::spec("case", "", "give a track to plan or a profile to simulate")),
+    };
+    results.summary.warnings.splice(0..0, case.warnings.iter().cloned());
+    Ok((plan, results))
+}
+
+fn chosen_topology(case: &Case) -> Result<&spec::TopologySpec> {
+    case.topology.as_ref().ok_or_else(|| Error::spec("case", "topology", "no topology was chosen"))
+}
+
+/// Plans a case's track (through the chain for the energy-optimal mode's pantograph objective).
+pub fn plan_case(case: &CaseSpec) -> Result<(planner::Plan, Vec<String>)> {
+    let case = spec::case::resolve(case.docs(), Task::Plan)?;
+    let track = case.track.as_ref().ok_or_else(|| Error::spec("case", "track", "planning needs a track"))?;
+    let chain = case.topology.as_ref().map(|t| (t, &case.options));
+    let plan = plan_specs(&case.train, track, &case.plan_options, chain).map_err(|e| case.named(e))?;
+    Ok((plan, case.warnings))
+}
+
+/// Every problem of a case without running it: its documents, the chain its train and topology
+/// make, its track and its profile.
+pub fn validate_case(case: &CaseSpec, profile: Option<&spec::ProfileSpec>) -> Vec<SpecIssue> {
+    let task = if case.track.is_some() { Task::PlanAndSimulate } else { Task::Simulate };
+    let resolved = match spec::case::resolve(case.docs(), task) {
+        Ok(c) => c,
+        Err(e) => return e.issues().to_vec(),
+    };
+    let mut issues = Vec::new();
+    if let Ok(topology) = chosen_topology(&resolved) {
+        if let Err(e) = Model::compile(&resolved.train, topology, &resolved.options) {
+            issues.extend(e.issues().iter().cloned());
+        }
+    }
+    if let Some(Err(e)) = resolved.track.as_ref().map(planner::compile_track) {
+        issues.extend(e.issues().iter().cloned());
+    }
+    if let Some(p) = profile {
+        let mut is = error::Issues::new("profile");
+        p.validate(&mut is);
+        issues.extend(is.list);
+    }
+    resolved.named(Error::Spec(issues)).issues().to_vec()
+}
+
+/// Simulates JSON documents (a case of a train, a topology, a profile and options).
 pub fn simulate_json(train: &str, topology: &str, profile: &str, options: &str) -> Result<Results> {
-    match spec::from_json::<spec::ProfileSpec>("profile", profile) {
-        Ok(p) => simulate_documents(train, topology, &p, options),
+    let mut issues = Vec::new();
+    let mut value = |doc: &str, text: &str| match serde_json::from_str::<serde_json::Value>(text) {
+        Ok(v) => v,
         Err(e) => {
-            // report the other documents' problems too
-            let mut issues = e.issues().to_vec();
-            if let Err(e2) = simulate_documents(train, topology, &spec::ProfileSpec::default(), options) {
-                issues.extend(e2.issues().iter().filter(|i| i.doc != "profile").cloned());
+            issues.push(SpecIssue::new(doc, "", format!("not valid JSON: {e}")));
+            serde_json::Value::Null
+        }
+    };
+    let case = CaseSpec { train: value("train", train), topology: Some(value("topology", topology)), options: Some(value("options", options)), ..Default::default() };
+    let profile = spec::from_json::<spec::ProfileSpec>("profile", profile).map_err(|e| issues.extend(e.issues().to_vec())).ok();
+    match (issues.is_empty(), profile) {
+        (true, Some(p)) => run_case(&case, Some(&p)).map(|(_, r)| r),
+        _ => {
+            if let Err(e) = spec::case::resolve(case.docs(), Task::Simulate) {
+                issues.extend(e.issues().iter().cloned());
             }
             Err(Error::Spec(issues))
         }
     }
 }
 
-/// As [`simulate_json`], with the profile already in columns.
-pub fn simulate_documents(train: &str, topology: &str, profile: &spec::ProfileSpec, options: &str) -> Result<Results> {
-    let mut issues = Vec::new();
-    let t = spec::from_json::<spec::TrainSpec>("train", train).map_err(|e| issues.extend(e.issues().to_vec())).ok();
-    let g = spec::from_json::<spec::TopologySpec>("topology", topology).map_err(|e| issues.extend(e.issues().to_vec())).ok();
-    let o = spec::from_json::<spec::SimulationOptions>("options", options).map_err(|e| issues.extend(e.issues().to_vec())).ok();
-    match (t, g, o) {
-        (Some(t), Some(g), Some(o)) => {
-            let model = Model::compile(&t, &g, &o)?;
-            simulate_profile(&model, profile, &o)
-        }
-        _ => Err(Error::Spec(issues)),
-    }
-}
-
-/// Plans a track with a train, from JSON documents (`options`: [`planner::PlanOptions`]).
-/// `chain`: the topology and simulation options, which the energy-optimal mode's pantograph
-/// objective plans through.
-pub fn plan_documents(train: &str, track: &str, options: &str, chain: Option<(&str, &str)>) -> Result<planner::Plan> {
-    let mut issues = Vec::new();
-    let t = spec::from_json::<spec::TrainSpec>("train", train).map_err(|e| issues.extend(e.issues().to_vec())).ok();
-    let k = spec::from_json::<spec::track::TrackSpec>("track", track).map_err(|e| issues.extend(e.issues().to_vec())).ok();
-    let o = spec::from_json::<planner::PlanOptions>("options", options).map_err(|e| issues.extend(e.issues().to_vec())).ok();
-    let (Some(t), Some(k), Some(o)) = (t, k, o) else {
-        return Err(Error::Spec(issues));
+/// Plans a track and simulates the planned trajectory, from JSON documents.
+pub fn plan_and_simulate_documents(train: &str, topology: &str, track: &str, plan_options: &str, options: &str) -> Result<(planner::Plan, Results)> {
+    let value = |doc: &str, text: &str| serde_json::from_str::<serde_json::Value>(text).map_err(|e| Error::spec(doc, "", format!("not valid JSON: {e}")));
+    let case = CaseSpec {
+        train: value("train", train)?,
+        topology: Some(value("topology", topology)?),
+        track: Some(value("track", track)?),
+        options: Some(value("options", options)?),
+        plan_options: Some(value("plan_options", plan_options)?),
+        ..Default::default()
     };
-    let chain = match chain {
-        Some((topology, sim)) if planned_through_chain(&o) => {
-            Some((spec::from_json::<spec::TopologySpec>("topology", topology)?, spec::from_json::<spec::SimulationOptions>("options", sim)?))
-        }
-        _ => None,
-    };
-    plan_specs(&t, &k, &o, chain.as_ref().map(|(g, so)| (g, so)))
+    let (plan, results) = run_case(&case, None)?;
+    plan.map(|p| (p, results)).ok_or_else(|| Error::spec("case", "track", "the case was not planned"))
 }
 
 /// Whether a plan with these options goes through the traction chain (the energy-optimal mode's
@@ -103,65 +164,44 @@ pub fn plan_specs(
     planner::plan_with(&vehicle::Vehicle::from_spec(&t.vehicle), k, o, map.as_ref())
 }
 
-/// Plans a track and simulates the planned trajectory through the train's chain.
-pub fn plan_and_simulate_documents(
-    train: &str,
-    topology: &str,
-    track: &str,
-    plan_options: &str,
-    options: &str,
-) -> Result<(planner::Plan, Results)> {
-    let plan = plan_documents(train, track, plan_options, Some((topology, options)))?;
-    let results = simulate_documents(train, topology, &plan.to_profile(), options)?;
-    Ok((plan, results))
-}
-
 /// Checks one document without running anything and returns every problem found: `kind` is
 /// `train`, `topology` (checked with `train` for its block data), `track`, `profile` or `options`.
 pub fn validate_document(kind: &str, json: &str, train: Option<&str>) -> Vec<SpecIssue> {
-    fn issues<T>(r: Result<T>) -> Vec<SpecIssue> {
-        r.err().map(|e| e.issues().to_vec()).unwrap_or_default()
-    }
+    let value: serde_json::Value = match serde_json::from_str(json) {
+        Ok(v) => v,
+        Err(e) => return vec![SpecIssue::new(kind, "", format!("not valid JSON: {e}"))],
+    };
     match kind {
-        "train" => match spec::from_json::<spec::TrainSpec>("train", json) {
-            Ok(t) => {
-                let mut is = error::Issues::new("train");
-                t.validate(&mut is);
-                is.list
-            }
-            Err(e) => e.issues().to_vec(),
-        },
+        "train" => checked::<spec::TrainSpec>("train", &value, |t, is| t.validate(is)),
         "topology" => {
-            let g = match spec::from_json::<spec::TopologySpec>("topology", json) {
-                Ok(g) => g,
-                Err(e) => return e.issues().to_vec(),
-            };
-            match train.map(|t| spec::from_json::<spec::TrainSpec>("train", t)) {
-                Some(Ok(t)) => issues(chain::compile(&t, &g, spec::Season::default())),
-                Some(Err(e)) => e.issues().to_vec(),
+            let g = spec::parse_all::<spec::TopologySpec>("topology", &value);
+            let (Some(g), true) = (g.value, g.issues.is_empty()) else { return g.issues };
+            let t = train.map(|t| serde_json::from_str::<serde_json::Value>(t).map_err(|e| e.to_string()).map(|v| spec::parse_all::<spec::TrainSpec>("train", &v)));
+            match t {
+                Some(Ok(spec::Parsed { value: Some(t), issues, .. })) if issues.is_empty() => {
+                    chain::compile(&t, &g, spec::Season::default()).err().map(|e| e.issues().to_vec()).unwrap_or_default()
+                }
+                Some(Ok(p)) => p.issues,
+                Some(Err(e)) => vec![SpecIssue::new("train", "", format!("not valid JSON: {e}"))],
                 None => vec![SpecIssue::new("topology", "", "a topology is checked with a train for its block data")],
             }
         }
-        "track" => match spec::from_json::<spec::track::TrackSpec>("track", json) {
-            Ok(k) => issues(planner::compile_track(&k)),
-            Err(e) => e.issues().to_vec(),
-        },
-        "profile" => match spec::from_json::<spec::ProfileSpec>("profile", json) {
-            Ok(p) => {
-                let mut is = error::Issues::new("profile");
-                p.validate(&mut is);
-                is.list
-            }
-            Err(e) => e.issues().to_vec(),
-        },
-        "options" => match spec::from_json::<spec::SimulationOptions>("options", json) {
-            Ok(o) => {
-                let mut is = error::Issues::new("options");
-                o.validate(&mut is);
-                is.list
-            }
-            Err(e) => e.issues().to_vec(),
-        },
+        "track" => checked::<spec::track::TrackSpec>("track", &value, |k, is| k.validate(is)),
+        "profile" => checked::<spec::ProfileSpec>("profile", &value, |p, is| p.validate(is)),
+        "options" => checked::<spec::SimulationOptions>("options", &value, |o, is| o.validate(is)),
+        "plan_options" => checked::<planner::PlanOptions>("plan_options", &value, |_, _| {}),
         other => vec![SpecIssue::new("", "", format!("unknown document kind '{other}'"))],
     }
+}
+
+/// Every structural problem of a document, and the problems of the values that were given.
+fn checked<T: serde::de::DeserializeOwned>(kind: &str, value: &serde_json::Value, check: impl Fn(&T, &mut error::Issues)) -> Vec<SpecIssue> {
+    let p = spec::parse_all::<T>(kind, value);
+    let mut issues = p.issues;
+    if let Some(t) = &p.value {
+        let mut is = error::Issues::new(kind);
+        check(t, &mut is);
+        issues.extend(is.list.into_iter().filter(|i| !p.stand_ins.iter().any(|s| spec::path::is_within(&i.path, s))));
+    }
+    issues
 }

@@ -4,15 +4,16 @@
 mod common;
 
 use common::*;
-use railwatt_core::batch::{self, Batch, DocRef, Variant};
+use railwatt_core::batch::{self, Batch, Variant};
 use railwatt_core::spec::SimulationOptions;
+use railwatt_core::Override;
 
-fn set(base: usize, path: &str, value: &str) -> DocRef {
-    DocRef { base, set: vec![(path.to_string(), value.to_string())] }
+fn set(path: &str, value: &str) -> Vec<Override> {
+    vec![Override { path: path.to_string(), value: serde_json::from_str(value).unwrap(), origin: "axes[0]".into() }]
 }
 
-fn profile_variant(train: DocRef) -> Variant {
-    Variant { train, topology: DocRef::new(1), track: None, profile: Some(0), plan_options: DocRef::new(2), options: DocRef::new(2) }
+fn profile_variant(overrides: Vec<Override>) -> Variant {
+    Variant { train: 0, topology: Some(1), profile: Some(0), overrides, ..Default::default() }
 }
 
 fn indicators() -> Vec<String> {
@@ -25,15 +26,16 @@ fn profile_variants_are_their_own_runs() {
         texts: vec![train_json("regional_emu_15kv"), topology_json("T01"), "{}".into()],
         profiles: vec![example_profile()],
         variants: vec![
-            profile_variant(DocRef::new(0)),
-            profile_variant(set(0, "vehicle.mass_t", "140")),
-            profile_variant(set(0, "components.transformer.p_idle_kw", "40.5")),
-            profile_variant(set(0, "vehicle.mass_t", "-5")),
-            profile_variant(set(0, "vehicle.mass_t.x", "1")),
-            profile_variant(set(0, "vehicle.mass_t", "{not json")),
-            Variant { profile: Some(7), ..profile_variant(DocRef::new(0)) },
+            profile_variant(vec![]),
+            profile_variant(set("train.vehicle.mass_t", "140")),
+            profile_variant(set("train.components.transformer.p_idle_kw", "40.5")),
+            profile_variant(set("train.vehicle.mass_t", "-5")),
+            profile_variant(set("train.vehicle.mass_t.x", "1")),
+            profile_variant(set("train.vehicle.mas_t", "1")),
+            Variant { profile: Some(7), ..profile_variant(vec![]) },
         ],
         indicators: indicators(),
+        ..Default::default()
     };
     let one = batch::run(&b, 1);
     let two = batch::run(&b, 2);
@@ -67,9 +69,9 @@ fn profile_variants_are_their_own_runs() {
     let v1 = one[1].as_ref().unwrap().indicators[0];
     assert!(v1 > one[0].as_ref().unwrap().indicators[0], "a heavier train needs more");
     let err = |i: usize| one[i].as_ref().unwrap_err().to_string();
-    assert!(err(3).contains("vehicle.mass_t"), "{}", err(3));
-    assert!(err(4).contains("train") && err(4).contains("'x' is not a field here"), "{}", err(4));
-    assert!(err(5).contains("not a JSON value"), "{}", err(5));
+    assert!(err(3).starts_with("axes[0]: train.vehicle.mass_t: "), "{}", err(3));
+    assert_eq!(err(4), "axes[0]: train.vehicle.mass_t.x: 'x' is not a field here");
+    assert_eq!(err(5), "axes[0]: train.vehicle.mas_t: unknown key 'mas_t' (did you mean 'mass_t'?)");
     assert!(err(6).contains("no profile 7"), "{}", err(6));
 }
 
@@ -82,17 +84,18 @@ fn run_summary(t: &railwatt_core::spec::TrainSpec, o: &SimulationOptions) -> rai
 #[test]
 fn planned_variants_are_their_own_runs() {
     let track = serde_json::to_string(&regional_140()).unwrap();
-    let planned = |train: DocRef| Variant { train, topology: DocRef::new(1), track: Some(DocRef::new(3)), profile: None, plan_options: DocRef::new(4), options: DocRef::new(2) };
+    let planned = |overrides: Vec<Override>| Variant { train: 0, topology: Some(1), track: Some(3), plan_options: Some(4), options: Some(2), overrides, ..Default::default() };
     let b = Batch {
         texts: vec![train_json("regional_emu_15kv"), topology_json("T01"), "{}".into(), track.clone(), r#"{"mode": "coasting"}"#.into()],
         profiles: vec![],
         variants: vec![
-            planned(DocRef::new(0)),
-            planned(set(0, "components.transformer.p_idle_kw", "40")),
-            planned(set(0, "vehicle.mass_t", "140")),
-            Variant { track: Some(set(3, "rows[99].speed_limit_kmh", "80")), ..planned(DocRef::new(0)) },
+            planned(vec![]),
+            planned(set("train.components.transformer.p_idle_kw", "40")),
+            planned(set("train.vehicle.mass_t", "140")),
+            planned(set("track.rows[99].speed_limit_kmh", "80")),
         ],
         indicators: indicators(),
+        ..Default::default()
     };
     let out = batch::run(&b, 2);
     let mut idle = serde_json::from_str::<serde_json::Value>(&b.texts[0]).unwrap();

@@ -7,7 +7,8 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
 use railwatt_core::planner::Plan;
 use railwatt_core::spec::ProfileSpec;
-use railwatt_core::Error;
+use railwatt_core::{CaseSpec, Error, Override};
+use std::collections::BTreeMap;
 
 create_exception!(_core, SpecError, PyValueError, "An input is invalid; args[1] lists (document, path, message).");
 create_exception!(_core, SimulationError, PyRuntimeError, "A valid input could not be simulated.");
@@ -35,24 +36,6 @@ fn column(profile: &Bound<'_, PyDict>, name: &str) -> PyResult<Option<Vec<f64>>>
 
 fn flags(profile: &Bound<'_, PyDict>, name: &str) -> PyResult<Option<Vec<bool>>> {
     Ok(column(profile, name)?.map(|c| c.iter().map(|v| *v != 0.0).collect()))
-}
-
-/// simulate(train_json, topology_json, profile, options_json) -> (names, data, summary_json)
-///
-/// `profile` maps column names (`time_s`, `speed_mps`, optional `position_m`, `gradient_permille`,
-/// `curve_radius_m`, `tunnel`, `neutral_section`, `electrified`) to little-endian float64 bytes. `data` holds every
-/// result column one after the other, each with one little-endian float64 per step.
-#[pyfunction]
-fn simulate<'py>(
-    py: Python<'py>,
-    train: &str,
-    topology: &str,
-    profile: &Bound<'py, PyDict>,
-    options: &str,
-) -> PyResult<(Vec<String>, Bound<'py, PyBytes>, String)> {
-    let spec = profile_from_dict(profile)?;
-    let res = py.allow_threads(|| railwatt_core::simulate_documents(train, topology, &spec, options)).map_err(to_py)?;
-    results_to_py(py, res)
 }
 
 type Table<'py> = (Vec<String>, Bound<'py, PyBytes>);
@@ -107,45 +90,63 @@ fn plan_samples<'py>(py: Python<'py>, plan: &Plan, dt: f64) -> PyResult<Table<'p
     block(py, names.iter().map(|s| s.to_string()).collect(), &cols)
 }
 
-/// plan(train_json, track_json, options_json, sample_s, topology_json, sim_options_json)
-/// -> (steps, samples or None, summary_json); the topology and simulation options are used by the
-/// energy-optimal mode's pantograph objective.
+fn case_from(text: &str) -> PyResult<CaseSpec> {
+    railwatt_core::spec::from_json::<CaseSpec>("case", text).map_err(to_py)
+}
+
+/// run_case(case_json, profile=None) -> (steps or None, plan_summary_json or None, names, data, summary_json)
+///
+/// `case`: a [`CaseSpec`] as JSON. `profile` maps column names (`time_s`, `speed_mps`, optional
+/// `position_m`, `gradient_permille`, `curve_radius_m`, `tunnel`, `neutral_section`,
+/// `electrified`) to little-endian float64 bytes; it is simulated when the case has no track.
+/// `data` holds every result column one after the other, one float64 per step.
 #[pyfunction]
-#[pyo3(signature = (train, track, options, sample_s=None, topology=None, sim_options=None))]
-fn plan<'py>(
-    py: Python<'py>,
-    train: &str,
-    track: &str,
-    options: &str,
-    sample_s: Option<f64>,
-    topology: Option<&str>,
-    sim_options: Option<&str>,
-) -> PyResult<(Table<'py>, Option<Table<'py>>, String)> {
-    let chain = topology.map(|t| (t, sim_options.unwrap_or("{}")));
-    let p = py.allow_threads(|| railwatt_core::plan_documents(train, track, options, chain)).map_err(to_py)?;
+#[pyo3(signature = (case, profile=None))]
+fn run_case<'py>(py: Python<'py>, case: &str, profile: Option<&Bound<'py, PyDict>>) -> PyResult<RunOut<'py>> {
+    let case = case_from(case)?;
+    let profile = profile.map(profile_from_dict).transpose()?;
+    let (plan, res) = py.allow_threads(|| railwatt_core::run_case(&case, profile.as_ref())).map_err(to_py)?;
+    let (steps, plan_summary) = match &plan {
+        Some(p) => (Some(plan_steps(py, p)?), Some(json(&p.summary())?)),
+        None => (None, None),
+    };
+    let (names, data, summary) = results_to_py(py, res)?;
+    Ok((steps, plan_summary, names, data, summary))
+}
+
+type RunOut<'py> = (Option<Table<'py>>, Option<String>, Vec<String>, Bound<'py, PyBytes>, String);
+
+/// plan_case(case_json, sample_s=None) -> (steps, samples or None, summary_json, warnings)
+#[pyfunction]
+#[pyo3(signature = (case, sample_s=None))]
+fn plan_case<'py>(py: Python<'py>, case: &str, sample_s: Option<f64>) -> PyResult<(Table<'py>, Option<Table<'py>>, String, Vec<String>)> {
+    let case = case_from(case)?;
+    let (p, warnings) = py.allow_threads(|| railwatt_core::plan_case(&case)).map_err(to_py)?;
     let samples = match sample_s {
         Some(dt) => Some(plan_samples(py, &p, dt)?),
         None => None,
     };
-    Ok((plan_steps(py, &p)?, samples, json(&p.summary())?))
+    Ok((plan_steps(py, &p)?, samples, json(&p.summary())?, warnings))
 }
 
-/// plan_and_simulate(train, topology, track, plan_options, options) -> (steps, plan_summary, names, data, summary)
+/// validate_case(case_json, profile=None) -> [(document, path, message)]
 #[pyfunction]
-fn plan_and_simulate<'py>(
-    py: Python<'py>,
-    train: &str,
-    topology: &str,
-    track: &str,
-    plan_options: &str,
-    options: &str,
-) -> PyResult<(Table<'py>, String, Vec<String>, Bound<'py, PyBytes>, String)> {
-    let (p, res) = py
-        .allow_threads(|| railwatt_core::plan_and_simulate_documents(train, topology, track, plan_options, options))
-        .map_err(to_py)?;
-    let steps = plan_steps(py, &p)?;
-    let (names, data, summary) = results_to_py(py, res)?;
-    Ok((steps, json(&p.summary())?, names, data, summary))
+#[pyo3(signature = (case, profile=None))]
+fn validate_case(case: &str, profile: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<Issue>> {
+    let issues = match (railwatt_core::spec::from_json::<CaseSpec>("case", case), profile.map(profile_from_dict).transpose()?) {
+        (Ok(c), p) => railwatt_core::validate_case(&c, p.as_ref()),
+        (Err(e), _) => e.issues().to_vec(),
+    };
+    Ok(issues.into_iter().map(|i| (i.doc, i.path, i.message)).collect())
+}
+
+type Issue = (String, String, String);
+
+/// option_schemas() -> JSON text: the schemas of the simulation options (`options`) and of the
+/// planner options (`plan_options`).
+#[pyfunction]
+fn option_schemas() -> String {
+    railwatt_core::spec::option_schemas().to_string()
 }
 
 fn profile_from_dict(profile: &Bound<'_, PyDict>) -> PyResult<ProfileSpec> {
@@ -161,42 +162,68 @@ fn profile_from_dict(profile: &Bound<'_, PyDict>) -> PyResult<ProfileSpec> {
     })
 }
 
-/// A document of a batch variant: (index of its base text, [(path, JSON value)]).
-type DocRef = (usize, Vec<(String, String)>);
+/// A variant of a batch: its documents as indices into the batch's texts, the overrides its axes
+/// set as (path, JSON value, origin).
+#[derive(FromPyObject)]
+#[pyo3(from_item_all)]
+struct PyVariant {
+    train: usize,
+    topology: Option<usize>,
+    train_topology: Option<usize>,
+    track: Option<usize>,
+    profile: Option<usize>,
+    options: Option<usize>,
+    plan_options: Option<usize>,
+    overrides: Vec<(String, String, String)>,
+}
 
-/// batch(texts, profiles, variants, indicators, threads) -> (errors, values, plan_durations)
+/// batch(texts, profiles, variants, indicators, threads, sources) -> (errors, values, plan_durations)
 ///
 /// `texts`: the distinct JSON documents; `profiles`: profile dicts of float64 bytes; each variant a
-/// tuple (train, topology, track or None, profile index or None, plan_options, options), each
-/// document a (text index, [(path, JSON value)]). Per variant: its error message or None, its
-/// indicators (one row of little-endian float64 in `values`), its plan's running time or None.
+/// dict with the keys of a case (`train`, `topology`, `train_topology`, `track`, `options`,
+/// `plan_options`: text indices or None; `profile`: a profile index or None; `overrides`: a list
+/// of (path, JSON value, origin)); `sources`: where each document came from. Per variant: its
+/// error message or None, its indicators (one row of little-endian float64 in `values`), its
+/// plan's running time or None.
 #[pyfunction]
 fn batch<'py>(
     py: Python<'py>,
     texts: Vec<String>,
     profiles: Vec<Bound<'py, PyDict>>,
-    variants: Vec<(DocRef, DocRef, Option<DocRef>, Option<usize>, DocRef, DocRef)>,
+    variants: Vec<PyVariant>,
     indicators: Vec<String>,
     threads: usize,
+    sources: BTreeMap<String, String>,
 ) -> PyResult<(Vec<Option<String>>, Bound<'py, PyBytes>, Vec<Option<f64>>)> {
-    use railwatt_core::batch::{Batch, DocRef as Doc, Variant};
-    let doc = |(base, set): DocRef| Doc { base, set };
-    let b = Batch {
-        texts,
-        profiles: profiles.iter().map(profile_from_dict).collect::<PyResult<_>>()?,
-        variants: variants
-            .into_iter()
-            .map(|(train, topology, track, profile, plan_options, options)| Variant {
-                train: doc(train),
-                topology: doc(topology),
-                track: track.map(doc),
-                profile,
-                plan_options: doc(plan_options),
-                options: doc(options),
-            })
-            .collect(),
-        indicators,
-    };
+    use railwatt_core::batch::{Batch, Variant};
+    let mut bad = Vec::new();
+    let variants = variants
+        .into_iter()
+        .map(|v| Variant {
+            train: v.train,
+            topology: v.topology,
+            train_topology: v.train_topology,
+            track: v.track,
+            profile: v.profile,
+            options: v.options,
+            plan_options: v.plan_options,
+            overrides: v
+                .overrides
+                .into_iter()
+                .map(|(path, value, origin)| {
+                    let value = serde_json::from_str(&value).unwrap_or_else(|e| {
+                        bad.push(format!("{origin}: {path}: not a JSON value: {e}"));
+                        serde_json::Value::Null
+                    });
+                    Override { path, value, origin }
+                })
+                .collect(),
+        })
+        .collect();
+    if !bad.is_empty() {
+        return Err(SimulationError::new_err(bad.join("; ")));
+    }
+    let b = Batch { texts, profiles: profiles.iter().map(profile_from_dict).collect::<PyResult<_>>()?, variants, indicators, sources };
     let out = py.allow_threads(|| railwatt_core::batch::run(&b, threads));
     let k = b.indicators.len();
     let (mut errors, mut durations) = (Vec::with_capacity(out.len()), Vec::with_capacity(out.len()));
@@ -233,9 +260,10 @@ fn validate(kind: &str, json: &str, train: Option<&str>) -> Vec<(String, String,
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(simulate, m)?)?;
-    m.add_function(wrap_pyfunction!(plan, m)?)?;
-    m.add_function(wrap_pyfunction!(plan_and_simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(run_case, m)?)?;
+    m.add_function(wrap_pyfunction!(plan_case, m)?)?;
+    m.add_function(wrap_pyfunction!(validate_case, m)?)?;
+    m.add_function(wrap_pyfunction!(option_schemas, m)?)?;
     m.add_function(wrap_pyfunction!(validate, m)?)?;
     m.add_function(wrap_pyfunction!(batch, m)?)?;
     m.add("SpecError", m.py().get_type::<SpecError>())?;

@@ -33,27 +33,8 @@ use crate::error::{Error, Result};
 use crate::numeric::bisect;
 use crate::simulate::Model;
 use crate::vehicle::{Vehicle, G};
-use serde::{Deserialize, Serialize};
 
-/// What the energy-optimal mode minimises.
-#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum Objective {
-    /// Traction energy at the wheel; braking is free and regeneration not credited.
-    #[default]
-    Wheel,
-    /// Net energy at the pantograph through the traction chain, auxiliaries included.
-    Pantograph,
-}
-
-impl Objective {
-    pub fn name(self) -> &'static str {
-        match self {
-            Objective::Wheel => "wheel",
-            Objective::Pantograph => "pantograph",
-        }
-    }
-}
+pub use crate::spec::plan_options::Objective;
 
 /// Pantograph power (W, + drawn) of the train's chain over speed and wheel force, tabulated from
 /// the chain's step solver (the same the simulation uses: efficiency maps, idle losses, cooling,

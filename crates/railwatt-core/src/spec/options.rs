@@ -1,8 +1,9 @@
 //! Options of one simulation run.
 
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default, JsonSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum Season {
     Summer,
@@ -23,6 +24,18 @@ pub enum Smoothing {
     #[serde(with = "none_tag")]
     Off,
     WindowS(f64),
+}
+
+impl JsonSchema for Smoothing {
+    fn schema_name() -> std::borrow::Cow<'static, str> {
+        "Smoothing".into()
+    }
+    fn json_schema(_: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        schemars::json_schema!({
+            "description": "Smoothing of measured speed traces: auto, none, or a moving-window width in s",
+            "anyOf": [{"type": "string", "enum": ["auto", "none"]}, {"type": "number", "exclusiveMinimum": 0}]
+        })
+    }
 }
 
 mod auto_tag {
@@ -48,7 +61,7 @@ mod none_tag {
 
 /// Which storage the chain carries (manual: Topology_Specification). `auto`: whatever the train has
 /// components for.
-#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum StorageChoice {
     #[default]
@@ -60,7 +73,7 @@ pub enum StorageChoice {
 }
 
 /// Where the auxiliary converters are connected (T01/T02): the DC link or the transformer.
-#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum AuxConnection {
     /// As the topology says.
@@ -70,7 +83,7 @@ pub enum AuxConnection {
     Transformer,
 }
 
-#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum StoragePriority {
     #[default]
@@ -79,7 +92,7 @@ pub enum StoragePriority {
 }
 
 /// The DC-link control with storage (report 2.5.15) and catenary charging.
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct StorageControl {
     /// Shares of the auxiliary and of the traction demand the storage covers under a catenary.
@@ -108,7 +121,7 @@ impl Default for StorageControl {
     }
 }
 
-#[derive(Debug, Clone, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, Serialize, Deserialize, Default, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SimulationOptions {
     #[serde(default)]
