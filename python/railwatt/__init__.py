@@ -3,26 +3,27 @@
 >>> import railwatt
 >>> r = railwatt.run()                 # plan Regional 140 (coasting) and simulate the default EMU
 >>> r.simulation.summary["energy_pantograph_net_kwh"], r.plan.sections
->>> s = railwatt.simulate()            # a given speed profile (here the embedded example)
+>>> s = railwatt.simulate(season="winter", overrides=["train.vehicle.mass_t=140"])
 >>> s.timeseries["pantograph_kw"].max()
 """
 
 from ._core import __version__
+from .api import load_profile, load_topology, load_track, load_train, plan, run, simulate
 from .errors import SimulationError, SpecError
-from .planning import PlanResult, RunResult, load_track, plan, run
-from .simulation import SimulationResult, load_profile, load_topology, load_train, simulate
+from .results import Inputs, PlanResult, RunResult, SimulationResult
 
 __all__ = [
     "__version__",
     "simulate",
     "plan",
     "run",
-    "load_track",
-    "PlanResult",
-    "RunResult",
     "load_train",
     "load_topology",
+    "load_track",
     "load_profile",
+    "Inputs",
+    "PlanResult",
+    "RunResult",
     "SimulationResult",
     "SpecError",
     "SimulationError",

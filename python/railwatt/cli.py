@@ -5,12 +5,17 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+import time
 from pathlib import Path
+from typing import Any, Callable
 
+from . import case as _case
+from . import library, options
 from .errors import SimulationError, SpecError
+from .io.output import write_table
 
 
-def _summary_text(s: dict, sources: dict) -> str:
+def _summary_text(s: dict[str, Any], sources: dict[str, str]) -> str:
     lines = []
     add = lines.append
     add(f"railwatt {s['train']} on {sources['profile']}")
@@ -60,37 +65,98 @@ def _summary_text(s: dict, sources: dict) -> str:
     return "\n".join(lines)
 
 
-def _cmd_simulate(a) -> int:
-    from .simulation import prepare, run
 
-    inputs = prepare(train=_train_with_overrides(a.train, a.set), profile=a.profile, topology=a.topology, season=a.season, smoothing=_smoothing(a.smoothing),
-                     partial_switch_off=a.partial_switch_off, load_distribution=a.load_distribution, **_storage_kwargs(a))
-    if not a.json:
-        print(f"simulating {inputs.sources['train']} with {inputs.sources['topology']} ...", file=sys.stderr)
-    res = run(inputs)
+#: the other names a flag has always had
+ALIASES = {"time_margin_percent": ["--margin"], "total_time_s": ["--total-time"],
+           "charge_max_power_kw": ["--charge-power-kw"], "auxiliary_connection": ["--aux-connection"]}
+#: which options each command takes: the simulation's, the planner's, or both
+PARTS = {"simulate": ("options",), "plan": ("options", "plan_options"), "run": ("options", "plan_options")}
+
+
+def _value_type(opt: options.Option) -> Callable[[str], Any]:
+    def parse(text: str) -> Any:
+        try:
+            return options.parse_value(opt, text, f"--{opt.name}")
+        except SpecError as e:
+            raise argparse.ArgumentTypeError(e.issues[0][2]) from None
+
+    parse.__name__ = opt.kind
+    return parse
+
+
+def _record(ns: argparse.Namespace, opt: options.Option, value: Any, flag: str | None) -> None:
+    """Keeps an option given on the command line with the flag it was given as, in order."""
+    given = dict(getattr(ns, "given_options", None) or {})
+    given[opt.name] = (value, flag or f"--{opt.name}")
+    ns.given_options = given
+
+
+class _Value(argparse.Action):
+    def __call__(self, parser: argparse.ArgumentParser, ns: argparse.Namespace, values: Any,
+                 option_string: str | None = None) -> None:
+        _record(ns, self.const, values, option_string)
+
+
+class _Flag(argparse.BooleanOptionalAction):
+    def __call__(self, parser: argparse.ArgumentParser, ns: argparse.Namespace, values: Any,
+                 option_string: str | None = None) -> None:
+        _record(ns, self.opt, not (option_string or "").startswith("--no-"), option_string)
+
+
+def _option_flags(p: argparse.ArgumentParser, command: str) -> None:
+    """A flag for every option of the command's parts, named after the option."""
+    g = p.add_argument_group("options (each also as --set options.NAME=VALUE or plan_options.NAME=VALUE)")
+    p.set_defaults(given_options=None)
+    for opt in options.catalogue().values():
+        if opt.path.split(".")[0] not in PARTS[command]:
+            continue
+        flags = [f"--{opt.name.replace('_', '-')}", *ALIASES.get(opt.name, [])]
+        default = "" if opt.default is None else f" (default: {opt.default})"
+        help_text = f"{opt.help}{default}".replace("%", "%%")
+        dest = f"opt_{opt.name}"
+        if opt.kind == "flag":
+            action = g.add_argument(*flags, action=_Flag, dest=dest, default=None, help=help_text)
+            action.opt = opt  # type: ignore[attr-defined]
+        elif opt.kind == "choice":
+            g.add_argument(*flags, action=_Value, const=opt, dest=dest, default=None, choices=opt.choices, help=help_text)
+        else:
+            metavar = "X" if opt.kind == "number" else "|".join(opt.choices) + "|X"
+            g.add_argument(*flags, action=_Value, const=opt, dest=dest, default=None, type=_value_type(opt),
+                           metavar=metavar, help=help_text)
+
+
+def _overrides(a: argparse.Namespace) -> list[options.Override]:
+    """The options given as flags (each named by the flag given), then the --set assignments, as
+    the case's overrides."""
+    given = getattr(a, "given_options", None) or {}
+    out = [(options.find(name).path, value, flag) for name, (value, flag) in given.items()]
+    return out + _case.parse_sets(a.set)
+
+
+def _progress(quiet: bool) -> Callable[[str], None]:
+    t0 = time.perf_counter()
+
+    def say(msg: str) -> None:
+        if not quiet:
+            print(f"[{time.perf_counter() - t0:6.2f} s] {msg}", file=sys.stderr, flush=True)
+
+    return say
+
+
+def _cmd_simulate(a: argparse.Namespace) -> int:
+    say = _progress(a.json)
+    case = _case.build(train=a.train, topology=a.topology, profile=a.profile or library.DEFAULT_PROFILE,
+                       overrides=_overrides(a))
+    say(f"simulating {case.train.source} on {case.profile.source if case.profile else ''}")
+    res = _case.run(case).simulation
     if a.out:
-        from .io.output import write_table
-
         write_table(res.timeseries, a.out)
-        if not a.json:
-            print(f"time series written to {a.out}", file=sys.stderr)
-    if a.json:
-        print(json.dumps(res.summary, indent=2))
-    else:
-        print(_summary_text(res.summary, inputs.sources))
+        say(f"time series written to {a.out}")
+    print(json.dumps(res.summary, indent=2) if a.json else _summary_text(res.summary, res.inputs.sources))
     return 0
 
 
-def _smoothing(v: str):
-    if v in ("auto", "none"):
-        return v
-    try:
-        return float(v)
-    except ValueError:
-        raise SpecError([("--smoothing", "", f"{v!r}: use auto, none or a window in seconds")]) from None
-
-
-def _plan_text(s: dict) -> str:
+def _plan_text(s: dict[str, Any]) -> str:
     mode = s["mode"] + (f", {s['objective']} objective" if s.get("objective") else "")
     lines = [f"railwatt plan of {s['track']} in {mode} mode: {s['distance_km']:.2f} km in {s['duration_s']:.0f} s, "
              f"{s['energy_wheel_traction_kwh']:.1f} kWh traction at the wheel", "",
@@ -105,64 +171,34 @@ def _plan_text(s: dict) -> str:
     return "\n".join(lines)
 
 
-def _cmd_plan(a) -> int:
-    from .planning import plan
-
-    if a.mode != "energy-optimal" and (a.objective or a.total_time is not None or a.margin is not None):
-        raise SpecError([("--mode", "", "--objective, --total-time and --margin are options of --mode energy-optimal")])
-    res = plan(train=_train_with_overrides(a.train, a.set), track=a.track, mode=a.mode, sample_s=1.0 if a.out else None,
-               objective=a.objective, total_time_s=a.total_time, time_margin_percent=a.margin, topology=a.topology)
-    if a.out:
-        from .io.output import write_table
-
+def _cmd_plan(a: argparse.Namespace) -> int:
+    say = _progress(a.json)
+    case = _case.build(train=a.train, topology=a.topology, track=a.track, overrides=_overrides(a))
+    say(f"planning {case.track.source if case.track else ''}")
+    res = _case.plan(case, sample_s=1.0 if a.out else None)
+    if a.out and res.samples is not None:
         write_table(res.samples, a.out)
-        if not a.json:
-            print(f"trajectory at 1 s written to {a.out}", file=sys.stderr)
+        say(f"trajectory at 1 s written to {a.out}")
     print(json.dumps(res.summary, indent=2) if a.json else _plan_text(res.summary))
+    for w in res.summary["warnings"]:
+        print(f"  warning: {w}", file=sys.stderr)
     return 0
 
 
-def _cmd_run(a) -> int:
-    import time
-
+def _cmd_run(a: argparse.Namespace) -> int:
     from .report import write_outputs
-    from .scenario import load_scenario, run_scenario
+    from .scenario import load_scenario
 
-    quiet = a.json
-    t0 = time.perf_counter()
-
-    def say(msg):
-        if not quiet:
-            print(f"[{time.perf_counter() - t0:6.2f} s] {msg}", file=sys.stderr, flush=True)
-
-    scen, src = load_scenario(a.scenario)
-    g, t = scen["general_inputs"], scen["topology_specification"]
-    for key, value in (("train", a.train), ("topology", a.topology), ("trajectory_mode", a.mode), ("season", a.season)):
-        if value is not None:
-            g[key] = value
-    if a.track is not None:
-        g["track"], g["profile"] = a.track, None
-    if a.objective is not None:
-        g["plan_options"] = {**(g["plan_options"] or {}), "objective": a.objective}
-    if a.set:
-        g["train"] = _train_with_overrides(g["train"], a.set)
-    if a.partial_switch_off:
-        g["partial_switch_off"] = True
-    if a.load_distribution:
-        g["load_distribution"] = True
-    if a.storage is not None:
-        t["storage"] = a.storage
-    if a.aux_connection is not None:
-        t["auxiliary_connection"] = a.aux_connection
-    if a.charge_target_soc is not None:
-        t["storage_control"] = {**(t["storage_control"] or {}), "charge_target_soc": a.charge_target_soc,
-                                "charge_max_power_kw": a.charge_power_kw}
-    what = f"planning {g['track']} ({g['trajectory_mode']}) and simulating" if g["profile"] is None else f"simulating {g['profile']}"
-    say(f"scenario {src}: {what}")
-    plan, sim = run_scenario(scen)
+    say = _progress(a.json)
+    scen = load_scenario(a.scenario)
+    case = scen.case(train=a.train, topology=a.topology, track=a.track, profile=a.profile, overrides=_overrides(a))
+    what = f"planning {case.track.source} and simulating" if case.track else f"simulating {case.profile.source if case.profile else ''}"
+    say(f"scenario {scen.source}: {what}")
+    res = _case.run(case)
+    plan, sim = res.plan, res.simulation
     say(f"simulated {sim.summary['steps']} steps")
     if a.out:
-        formats = [f.strip() for f in a.format.split(",")] if a.format else (scen["output_specification"]["formats"] or ["xlsx", "html", "csv", "json"])
+        formats = [f.strip() for f in a.format.split(",")] if a.format else (scen.output["formats"] or ["xlsx", "html", "csv", "json"])
         files = write_outputs(a.out, formats, sim, plan, scen, progress=say)
         say(f"wrote {len(files)} files to {a.out}")
     if a.json:
@@ -178,11 +214,8 @@ def _cmd_run(a) -> int:
     return 0
 
 
-def _cmd_library(a) -> int:
+def _cmd_library(a: argparse.Namespace) -> int:
     import shutil
-    from pathlib import Path
-
-    from . import library
 
     if a.action in (None, "list"):
         for kind in library.KINDS:
@@ -207,14 +240,12 @@ def _cmd_library(a) -> int:
     return 0
 
 
-def _cmd_sweep(a) -> int:
-    import time
-
+def _cmd_sweep(a: argparse.Namespace) -> int:
     from .sweep import expand, load_sweep, plot_sweep, run_sweep
 
     t0 = time.perf_counter()
 
-    def say(msg):
+    def say(msg: str) -> None:
         print(f"\r[{time.perf_counter() - t0:7.1f} s] {msg}   ", end="", file=sys.stderr, flush=True)
 
     doc, src = load_sweep(a.sweep)
@@ -230,7 +261,7 @@ def _cmd_sweep(a) -> int:
     return 0 if errors == 0 else 1
 
 
-def _cmd_validate(a) -> int:
+def _cmd_validate(a: argparse.Namespace) -> int:
     from .validation import validate_path
 
     problems, kind = validate_path(a.path)
@@ -240,38 +271,24 @@ def _cmd_validate(a) -> int:
     for file, path, msg in problems:
         print(f"{file}: {path + ': ' if path else ''}{msg}")
     print(f"{len(problems)} problem{'s' if len(problems) != 1 else ''} in {a.path} ({kind})", file=sys.stderr)
-    return 1
+    return 2
 
 
-def _train_with_overrides(train, overrides):
-    """The train as a dict with the --set overrides applied (or as given without any)."""
-    if not overrides:
-        return train
-    from . import library
-    from .simulation import _load
-
-    return _load("trains", train, library.DEFAULT_TRAIN, overrides)[0]
-
-
-def _drive_switches(p) -> None:
-    p.add_argument("--partial-switch-off", action="store_true",
-                   help="run only as many traction groups as needed (none without demand)")
-    p.add_argument("--load-distribution", action="store_true",
-                   help="choose the active groups and the split between them for the least losses")
-    p.add_argument("--storage", choices=["auto", "none", "battery", "dlc", "both"],
-                   help="on-board storage at the DC link (auto: what the train has)")
-    p.add_argument("--charge-target-soc", type=float, help="charge the storage from the catenary toward this SoC (0-1)")
-    p.add_argument("--charge-power-kw", type=float, default=0.0, help="largest catenary charging power, kW")
-    p.add_argument("--aux-connection", choices=["topology", "dc_link", "transformer"],
-                   help="where the auxiliary converters are connected")
-
-
-def _storage_kwargs(a) -> dict:
-    control = {}
-    if a.charge_target_soc is not None:
-        control = {"charge_target_soc": a.charge_target_soc, "charge_max_power_kw": a.charge_power_kw}
-    return {"storage": a.storage or "auto", "storage_control": control or None,
-            "auxiliary_connection": a.aux_connection or "topology"}
+def _documents(p: argparse.ArgumentParser, *, profile: bool, track: bool, run: bool = False) -> None:
+    verb = "override the scenario's" if run else "the"
+    p.add_argument("--train", help=f"{verb} train: a library name or a train file (default: {library.DEFAULT_TRAIN})")
+    p.add_argument("--topology", help=f"{verb} topology: T01, T02, T03 or a topology file (default: the train's own)")
+    if track:
+        p.add_argument("--track", required=not run and not profile,
+                       help=f"{verb} track: a library name or a CSV/XLSX/YAML track file")
+    if profile:
+        p.add_argument("--profile", help=f"{verb} speed profile: a library name or a CSV/XLSX file"
+                       + ("" if run else f" (default: {library.DEFAULT_PROFILE})"))
+    p.add_argument("--set", action="append", default=[], metavar="PATH=VALUE",
+                   help="change a field of any document: train.vehicle.mass_t=140, general_inputs.season=winter, "
+                        "plan_options.time_margin_percent=8, track.rows[3].speed_limit_kmh=80 (a path without a "
+                        "document is the train's; repeatable)")
+    p.add_argument("--json", action="store_true", help="print the summary as one JSON object")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -281,51 +298,22 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--version", action="version", version=f"railwatt {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
     s = sub.add_parser("simulate", help="backward energy simulation of a speed profile")
-    s.add_argument("--train", help="library train name or a train file (default: regional_emu_15kv)")
-    s.add_argument("--profile", help="speed profile: library name or a CSV/XLSX file (default: regional_140_example)")
-    s.add_argument("--topology", help="T01, T02, T03 or a topology file (default: the train's own)")
-    s.add_argument("--season", default="autumn-spring", choices=["summer", "winter", "autumn-spring"])
-    s.add_argument("--smoothing", default="auto", help="auto, none, or a moving-window width in s for measured traces")
+    _documents(s, profile=True, track=False)
     s.add_argument("--out", help="write the time series to this file (.csv, .xlsx or .parquet)")
-    s.add_argument("--json", action="store_true", help="print the summary as one JSON object")
-    _drive_switches(s)
-    s.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
-                        help="change a value of the train, e.g. --set vehicle.mass_t=140 (repeatable)")
+    _option_flags(s, "simulate")
     s.set_defaults(func=_cmd_simulate)
-    modes = ["all-out", "reduced-speed", "coasting", "energy-optimal"]
     pl = sub.add_parser("plan", help="plan a speed profile from a track and its timetable")
-    pl.add_argument("--train", help="library train name or a train file (default: regional_emu_15kv)")
-    pl.add_argument("--track", required=True, help="library track name or a CSV/XLSX/YAML track file")
-    pl.add_argument("--mode", default="coasting", choices=modes)
-    pl.add_argument("--objective", choices=["wheel", "pantograph"],
-                    help="energy-optimal mode: minimise traction energy at the wheel (default) or net energy at the "
-                         "pantograph through the train's chain")
-    pl.add_argument("--total-time", type=float, metavar="S",
-                    help="energy-optimal mode: total running time of the run (first departure to last arrival), "
-                         "distributed over the sections for the least energy")
-    pl.add_argument("--margin", type=float, metavar="PERCENT",
-                    help="energy-optimal mode: as --total-time, as a margin on top of the all-out running time")
-    pl.add_argument("--topology", help="topology of the pantograph objective (default: the train's)")
+    _documents(pl, profile=False, track=True)
     pl.add_argument("--out", help="write the trajectory at 1 s steps to this file (.csv, .xlsx or .parquet)")
-    pl.add_argument("--json", action="store_true", help="print the summary as one JSON object")
-    pl.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
-                        help="change a value of the train, e.g. --set vehicle.mass_t=140 (repeatable)")
+    _option_flags(pl, "plan")
     pl.set_defaults(func=_cmd_plan)
     rn = sub.add_parser("run", help="run a scenario: plan (unless it gives a profile), simulate, write the outputs")
     rn.add_argument("scenario", nargs="?", help="scenario file or library name (default: the embedded default)")
+    _documents(rn, profile=True, track=True, run=True)
     rn.add_argument("--out", help="write the outputs into this folder")
     rn.add_argument("--format", help="comma-separated: xlsx,html,csv,parquet,json,png (default: the scenario's, "
                                      "else xlsx,html,csv,json)")
-    rn.add_argument("--train", help="override the scenario's train (library name or file)")
-    rn.add_argument("--track", help="override the scenario's track (library name or file)")
-    rn.add_argument("--mode", choices=modes, help="override the trajectory mode")
-    rn.add_argument("--objective", choices=["wheel", "pantograph"], help="energy-optimal mode: what is minimised")
-    rn.add_argument("--topology", help="override the topology (T01, T02, T03 or a file)")
-    rn.add_argument("--season", choices=["summer", "winter", "autumn-spring"], help="override the season")
-    rn.add_argument("--json", action="store_true", help="print the summary (with the plan's) as one JSON object")
-    _drive_switches(rn)
-    rn.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
-                        help="change a value of the train, e.g. --set vehicle.mass_t=140 (repeatable)")
+    _option_flags(rn, "run")
     rn.set_defaults(func=_cmd_run)
     lib = sub.add_parser("library", help="the embedded library (and installed ones): list, show, export")
     lsub = lib.add_subparsers(dest="action")
@@ -352,7 +340,7 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
-def main(argv=None) -> int:
+def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)

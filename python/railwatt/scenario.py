@@ -1,74 +1,101 @@
 """Scenarios: what to run, in the layout of the manual's input workbook (General_Inputs,
-Topology_Specification, Output_Specification), and running them."""
+Topology_Specification, Output_Specification). A scenario names its documents (train, topology,
+track or profile) and sets options; each option it sets is an override of the case, given with the
+scenario's file as its origin, so that the core checks it and names it there."""
 
 from __future__ import annotations
 
 import copy
+from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any, Mapping, Sequence
 
+from . import case as _case
 from . import library
 from .errors import SpecError
 from .io.documents import read_document
+from .io.workbooks import read_scenario_workbook
+from .options import Override
+from .results import RunResult
 
-GENERAL = {"train": None, "topology": None, "track": None, "profile": None, "trajectory_mode": "coasting",
-           "season": "autumn-spring", "partial_switch_off": False, "load_distribution": False, "plan_options": None}
-TOPOLOGY = {"storage": "auto", "auxiliary_connection": "topology", "storage_control": None}
-OUTPUT = {"standard_output": None, "formats": None}
-SECTIONS = {"general_inputs": GENERAL, "topology_specification": TOPOLOGY, "output_specification": OUTPUT}
-
-
-def default_path() -> Path:
-    return library.ROOT / "scenarios" / "default.yaml"
+SECTIONS = ("general_inputs", "topology_specification", "output_specification")
+OUTPUT_FIELDS = ("standard_output", "formats")
 
 
-def load_scenario(path=None) -> tuple[dict, str]:
-    """A scenario with every field present (defaults filled in), and where it came from."""
-    if isinstance(path, dict):
-        doc, src = copy.deepcopy(path), "<scenario dict>"
+@dataclass
+class Scenario:
+    """A scenario as read: ``references`` names its documents (None: not named; the train's own
+    topology then, the library's default train and track), ``overrides`` the options it sets,
+    ``output`` its Output_Specification, ``document`` the file's content."""
+
+    name: str
+    source: str
+    references: dict[str, Any]
+    overrides: list[Override] = field(default_factory=list)
+    output: dict[str, Any] = field(default_factory=dict)
+    document: dict[str, Any] = field(default_factory=dict)
+
+    def case(self, train: Any = None, topology: Any = None, track: Any = None, profile: Any = None,
+             overrides: Sequence[Override] = ()) -> _case.Case:
+        """The scenario's case, with the documents and changes a command gives on top of it (a
+        track given replaces the scenario's profile, and a profile its track)."""
+        refs = dict(self.references)
+        for k, v in (("train", train), ("topology", topology), ("track", track), ("profile", profile)):
+            if v is not None:
+                refs[k] = v
+        if track is not None:
+            refs["profile"] = None
+        elif profile is not None:
+            refs["track"] = None
+        if refs.get("track") is None and refs.get("profile") is None:
+            refs["track"] = library.DEFAULT_TRACK
+        return _case.build(overrides=[*self.overrides, *overrides], **refs)
+
+
+def load_scenario(path: str | Path | Mapping[str, Any] | None = None) -> Scenario:
+    """A scenario from a library name, a YAML/JSON/XLSX file or a dict (default: the embedded one)."""
+    if isinstance(path, Mapping):
+        doc, src = copy.deepcopy(dict(path)), "<scenario dict>"
     else:
-        p = library.resolve("scenarios", path) if path is not None else default_path()
-        if p.suffix.lower() in (".xlsx", ".xlsm"):
-            from .io.workbooks import read_scenario_workbook
-
-            doc = read_scenario_workbook(p)
-        else:
-            doc = read_document(p)
+        p = library.resolve("scenarios", path if path is not None else "default")
+        doc = read_scenario_workbook(p) if p.suffix.lower() in (".xlsx", ".xlsm") else read_document(p)
         src = str(p)
     issues = []
     for k in doc:
         if k not in SECTIONS and k not in ("name", "description"):
             issues.append((src, k, f"unknown section (the sections are: {', '.join(SECTIONS)})"))
-    out = {"name": doc.get("name", Path(src).stem), "description": doc.get("description", "")}
-    for sec, fields in SECTIONS.items():
+    sections: dict[str, dict[str, Any]] = {}
+    for sec in SECTIONS:
         given = doc.get(sec) or {}
         if not isinstance(given, dict):
             issues.append((src, sec, "expected a mapping of fields"))
-            continue
-        for k in given:
-            if k not in fields:
-                issues.append((src, f"{sec}.{k}", f"unknown field (known: {', '.join(fields)})"))
-        out[sec] = {**fields, **{k: v for k, v in given.items() if k in fields}}
-    g = out.get("general_inputs", {})
-    if g.get("track") is not None and g.get("profile") is not None:
+            given = {}
+        sections[sec] = given
+    g = sections["general_inputs"]
+    refs = {k: g.get(k) for k in _case.REFERENCES}
+    if refs["track"] is not None and refs["profile"] is not None:
         issues.append((src, "general_inputs.profile", "give a track (to plan) or a profile (to simulate as given), not both"))
+    overrides: list[Override] = []
+    for key, value in g.items():
+        if key in _case.REFERENCES:
+            continue
+        if key == "plan_options" and isinstance(value, dict):
+            overrides += [(f"general_inputs.plan_options.{k}", v, src) for k, v in value.items()]
+        elif value is not None:
+            overrides.append((f"general_inputs.{key}", value, src))
+    overrides += [(f"topology_specification.{k}", v, src) for k, v in sections["topology_specification"].items()
+                  if v is not None]
+    out = sections["output_specification"]
+    for k in out:
+        if k not in OUTPUT_FIELDS:
+            issues.append((src, f"output_specification.{k}", f"unknown field (known: {', '.join(OUTPUT_FIELDS)})"))
     if issues:
         raise SpecError(issues)
-    if g.get("track") is None and g.get("profile") is None:
-        g["track"] = library.DEFAULT_TRACK
-    return out, src
+    name = str(doc.get("name") or Path(src).stem)
+    return Scenario(name, src, refs, overrides, {k: out.get(k) for k in OUTPUT_FIELDS}, doc)
 
 
-def run_scenario(scenario: dict):
-    """Plans (unless the scenario gives a profile) and simulates. Returns (plan or None, simulation)."""
-    from .planning import run
-    from .simulation import simulate
-
-    g, t = scenario["general_inputs"], scenario["topology_specification"]
-    common = dict(train=g["train"], topology=g["topology"], season=g["season"],
-                  partial_switch_off=g["partial_switch_off"], load_distribution=g["load_distribution"],
-                  storage=t["storage"], storage_control=t["storage_control"],
-                  auxiliary_connection=t["auxiliary_connection"])
-    if g["profile"] is not None:
-        return None, simulate(profile=g["profile"], **common)
-    res = run(track=g["track"], mode=g["trajectory_mode"], plan_options=g["plan_options"], **common)
-    return res.plan, res.simulation
+def run_scenario(scenario: Scenario, **command: Any) -> RunResult:
+    """Plans (unless the scenario gives a profile) and simulates; ``command``: the documents and
+    overrides of :meth:`Scenario.case`."""
+    return _case.run(scenario.case(**command))

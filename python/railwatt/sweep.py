@@ -12,9 +12,12 @@ A sweep file::
     combine: grid                       # grid (every combination) or zip (axes side by side)
     indicators: [energy_pantograph_net_kwh, wh_per_km]
 
-A path starts with the document it changes: ``train``, ``topology``, ``track`` (rows by index,
-``track.rows[3].speed_limit_kmh``), or a scenario section (``general_inputs``,
-``topology_specification``); ``plan_options.X`` sets a planner option.
+A path is that of ``--set``: it starts with the document it changes: ``train``, ``topology``,
+``track`` (rows by index, ``track.rows[3].speed_limit_kmh``), ``options`` (any simulation option),
+``plan_options`` (any planner option), or a scenario section (``general_inputs``,
+``topology_specification``). An axis over ``general_inputs.train`` (``.topology``, ``.track``,
+``.profile``) names the documents themselves: each train then runs with its own topology unless the
+base scenario names one.
 
 Every chunk of variants is written as its own Parquet part, under a temporary name then renamed, so
 a stopped sweep loses at most the chunks in flight; ``resume`` skips the chunks already written.
@@ -32,9 +35,16 @@ import sys
 import time
 from pathlib import Path
 
+from typing import Any
+
 from . import _core, library
+from . import case as _case
 from .errors import SpecError
+from .io.atomic import atomic
 from .io.documents import read_document, to_json
+from .io.inputs import profile_columns
+from .options import Override
+from .scenario import Scenario, load_scenario
 
 DEFAULT_INDICATORS = [
     "energy_pantograph_net_kwh", "energy_pantograph_consumed_kwh", "energy_pantograph_regenerated_kwh",
@@ -42,7 +52,6 @@ DEFAULT_INDICATORS = [
     "energy_unserved_kwh", "energy_storage_charged_kwh", "energy_storage_discharged_kwh", "soc_end", "wh_per_km",
     "wh_per_tkm", "duration_s", "distance_km", "peak_pantograph_power_kw", "energy_balance_residual",
 ]
-DOCS = ("train", "topology", "track", "general_inputs", "topology_specification", "plan_options")
 
 
 def load_sweep(path_or_dict) -> tuple[dict, str]:
@@ -63,8 +72,13 @@ def load_sweep(path_or_dict) -> tuple[dict, str]:
         if not isinstance(ax, dict) or "path" not in ax:
             issues.append((src, p, "an axis needs a path"))
             continue
-        if str(ax["path"]).split(".")[0].split("[")[0] not in DOCS:
-            issues.append((src, f"{p}.path", f"must start with one of {', '.join(DOCS)}"))
+        path = str(ax["path"])
+        head, _, name = path.partition(".")
+        if not (head == "general_inputs" and name in _case.REFERENCES):
+            try:
+                _core.override_target(path)
+            except _core.SpecError as e:
+                issues.append((src, f"{p}.path", e.args[1][0][2]))
         kinds = [k for k in ("values", "range", "random") if k in ax]
         if len(kinds) != 1:
             issues.append((src, p, "give exactly one of values, range, random"))
@@ -109,158 +123,52 @@ def expand(sweep: dict, src: str) -> tuple[list[str], list[tuple]]:
     return names, combos
 
 
-_TOKEN = re.compile(r"([^.\[\]]+)|\[(\d+)\]")
+_PREPARED: dict[str, tuple[Scenario, list[str], list[tuple], list[Override]]] = {}
+# the documents of a set of references, as texts with their sources, read once per process
+_DOCUMENTS: dict[str, dict[str, tuple[str, str] | None]] = {}
+_DOCUMENTS_MAX = 1_000
+_PROFILES: dict[str, dict[str, bytes]] = {}
 
 
-def set_path(doc, path: str, value, where: str) -> None:
-    """Sets `path` (dots and [index]) in a nested document; the last key may be new."""
-    tokens = [(m.group(1), m.group(2)) for m in _TOKEN.finditer(path)]
-    node = doc
-    for i, (key, idx) in enumerate(tokens):
-        last = i == len(tokens) - 1
-        if idx is not None:
-            j = int(idx)
-            if not isinstance(node, list) or j >= len(node):
-                raise SpecError([(where, path, f"no element [{j}] here")])
-            if last:
-                node[j] = value
-            else:
-                node = node[j]
-        else:
-            if not isinstance(node, dict):
-                raise SpecError([(where, path, f"'{key}' is not a field here")])
-            if last:
-                node[key] = value
-            else:
-                if node.get(key) is None:
-                    node[key] = {}
-                node = node[key]
-
-
-class _Docs:
-    """Library documents read once per process, kept as the JSON text the core takes (the core sets
-    the fields that axes change)."""
-
-    def __init__(self):
-        self.cache = {}
-
-    def text(self, kind, value, default) -> str:
-        from .planning import _track
-        from .simulation import _load
-
-        if isinstance(value, dict):
-            return to_json(value)
-        key = (kind, value if value is not None else default)
-        if key not in self.cache:
-            doc = _track(value)[0] if kind == "tracks" else _load(kind, value, default)[0]
-            self.cache[key] = to_json(doc)
-        return self.cache[key]
-
-
-_DOCS = _Docs()
-_PREPARED = {}
-# the scenario-level part of variants (general inputs, topology specification, planner options),
-# per distinct set of values of the axes that change it
-_SCENARIOS = {}
-_SCENARIOS_MAX = 10_000
-
-
-def _scenario_part(base: dict, axes, where: str):
-    """(general inputs, topology specification, options JSON, planner options JSON) of a variant."""
-    from .scenario import load_scenario
-    from .simulation import sim_options
-
-    # keyed on the base's identity, which the entry holds on to (so that it cannot be reused)
-    key = (id(base), tuple((p, json.dumps(v, sort_keys=True, default=str)) for p, v in axes))
-    hit = _SCENARIOS.get(key)
-    if hit is not None and hit[0] is base:
-        return hit[1]
-    scen = copy.deepcopy(base)
-    for path, value in axes:
-        if path.startswith("plan_options"):
-            scen["general_inputs"]["plan_options"] = dict(scen["general_inputs"].get("plan_options") or {})
-            set_path(scen["general_inputs"]["plan_options"], path[len("plan_options."):], value, where)
-        else:
-            set_path(scen, path, value, where)
-    scen, _ = load_scenario(scen)
-    g, t = scen["general_inputs"], scen["topology_specification"]
-    opts = sim_options(g["season"], "none" if g["profile"] is None else "auto", g["partial_switch_off"],
-                       g["load_distribution"], t["storage"], t["storage_control"], t["auxiliary_connection"])
-    part = (g, t, to_json(opts), to_json({**(g["plan_options"] or {}), "mode": g["trajectory_mode"]}))
-    if len(_SCENARIOS) >= _SCENARIOS_MAX:
-        _SCENARIOS.clear()
-    _SCENARIOS[key] = (base, part)
-    return part
-
-
-def _prepared(sweep: dict, src: str):
-    """The base scenario and the expansion of a sweep, once per process."""
+def _prepared(sweep: dict, src: str) -> tuple[Scenario, list[str], list[tuple], list[Override]]:
+    """The base scenario, the expansion of a sweep, and the base's overrides as the core takes them
+    (values as JSON text), once per process."""
     key = json.dumps(sweep, sort_keys=True, default=str)
     if key not in _PREPARED:
-        from .scenario import load_scenario
-
-        base, _ = load_scenario(sweep.get("base"))
-        _PREPARED[key] = (base, *expand(sweep, src))
+        base = load_scenario(sweep.get("base"))
+        names, combos = expand(sweep, src)
+        _PREPARED[key] = (base, names, combos, [(p, to_json(v), o) for p, v, o in base.overrides])
     return _PREPARED[key]
 
 
-def variant_docs(base: dict, names, combo, docs: _Docs, where: str) -> dict:
-    """The documents of one variant, as the core's batch takes them: each document its base JSON
-    text with the ``(path, JSON value)`` pairs its axes set (the core sets them), the options as
-    text, and the profile's columns. What the axes do not change is made once per process and
-    reused: the scenario part per distinct set of its axes' values, the documents as their text."""
-    scen_axes, doc_axes = [], {}
-    for path, value in zip(names, combo):
-        head = path.split(".")[0].split("[")[0]
-        if head in ("general_inputs", "topology_specification", "plan_options"):
-            scen_axes.append((path, value))
+def _documents(refs: dict[str, Any], own: Any) -> dict[str, tuple[str, str] | None]:
+    """The texts (and sources) of a variant's documents, read through the one front door."""
+    key = json.dumps([refs, own], sort_keys=True, default=str)
+    hit = _DOCUMENTS.get(key)
+    if hit is None:
+        c = _case.read(refs, own)
+        docs = {"train": c.train, "topology": c.topology, "train_topology": c.train_topology, "track": c.track}
+        hit = {k: None if d is None else (to_json(d.doc), d.source) for k, d in docs.items()}
+        if c.profile is not None:
+            _PROFILES.setdefault(key, profile_columns(c.profile.doc, c.profile.source))
+            hit["profile"] = (key, c.profile.source)
         else:
-            doc_axes.setdefault(head, []).append((path[len(head) + 1:], to_json(value)))
-    g, _, opts_json, plan_json = _scenario_part(base, scen_axes, where)
-
-    def doc(head, kind):
-        return docs.text(*kind), doc_axes.get(head, [])
-
-    v = {"train": doc("train", ("trains", g["train"], library.DEFAULT_TRAIN))}
-    axes = dict(zip(names, combo))
-    train_topology = axes["train.topology"] if "train.topology" in axes else _train_topology(v["train"][0])
-    topo_name = g["topology"] or train_topology or library.DEFAULT_TOPOLOGY
-    v["topology"] = doc("topology", ("topologies", topo_name, library.DEFAULT_TOPOLOGY))
-    if g["profile"] is None:
-        v["track"] = doc("track", ("tracks", g["track"], library.DEFAULT_TRACK))
-        v["profile"] = None
-    elif "track" in doc_axes:
-        raise SpecError([(where, "track", "this scenario simulates a profile: there is no track to change")])
-    else:
-        v["track"] = None
-        v["profile"] = _profile_bytes(g["profile"])
-    v["options"], v["plan_options"] = opts_json, plan_json
-    return v
+            hit["profile"] = None
+        if len(_DOCUMENTS) >= _DOCUMENTS_MAX:
+            _DOCUMENTS.clear()
+        _DOCUMENTS[key] = hit
+    return hit
 
 
-_TRAIN_TOPOLOGY = {}
-
-
-def _train_topology(train_text: str):
-    """The topology a train names (its JSON text parsed once)."""
-    if train_text not in _TRAIN_TOPOLOGY:
-        _TRAIN_TOPOLOGY[train_text] = json.loads(train_text).get("topology")
-    return _TRAIN_TOPOLOGY[train_text]
-
-
-_PROFILES = {}
-
-
-def _profile_bytes(profile):
-    """The profile's columns as the core takes them, read once per process."""
-    from .simulation import profile_columns, _profile
-
-    if isinstance(profile, dict):
-        return profile_columns(_profile(profile)[0])
-    key = str(profile)
-    if key not in _PROFILES:
-        _PROFILES[key] = profile_columns(_profile(profile)[0])
-    return _PROFILES[key]
+def variant(base: Scenario, base_overrides: list[Override], names: list[str], combo: tuple, where: str) -> dict[str, Any]:
+    """One variant as the core's batch takes it: its documents (texts with their sources, a
+    profile key) and its overrides (the base scenario's, then its axes', values as JSON text)."""
+    axes = [(path, value, f"{where}: axes[{i}]") for i, (path, value) in enumerate(zip(names, combo))]
+    refs, kept = _case.references(base.references, axes)
+    if refs.get("track") is None and refs.get("profile") is None:
+        refs["track"] = library.DEFAULT_TRACK
+    docs = _documents(refs, _case.own_topology([*base.overrides, *kept]))
+    return {"docs": docs, "overrides": [*base_overrides, *((p, to_json(v), o) for p, v, o in kept)]}
 
 
 def run_chunk(chunk_id: int, sweep: dict, src: str, ids, indicators, threads: int = 1) -> dict:
@@ -270,41 +178,49 @@ def run_chunk(chunk_id: int, sweep: dict, src: str, ids, indicators, threads: in
     return chunk_table(chunk_id, ids, failed, _core.batch(*batch, list(indicators), threads), indicators)
 
 
-def describe_chunk(sweep: dict, src: str, ids):
-    """The core's batch arguments for these variants (each distinct document once, as text; each
-    variant as references to them with the fields its axes set), and the variants that failed here
-    with their message."""
-    base, names, combos = _prepared(sweep, src)
-    texts, text_index, profiles, profile_index = [], {}, [], {}
+def describe_chunk(sweep: dict, src: str, ids: list[int]) -> tuple[tuple, dict[int, str]]:
+    """The core's batch arguments for these variants (each distinct document once, as text with its
+    source; each variant as references to them with the overrides its axes set), and the variants
+    that failed here with their message."""
+    base, names, combos, base_overrides = _prepared(sweep, src)
+    texts: list[str] = []
+    sources: list[str] = []
+    text_index: dict[str, int] = {}
+    profiles: list[dict[str, bytes]] = []
+    profile_index: dict[str, int] = {}
 
-    def text(t):
-        i = text_index.get(t)
+    def text(d: tuple[str, str] | None) -> int | None:
+        if d is None:
+            return None
+        i = text_index.get(d[0])
         if i is None:
-            i = text_index[t] = len(texts)
-            texts.append(t)
+            i = text_index[d[0]] = len(texts)
+            texts.append(d[0])
+            sources.append(d[1])
         return i
 
-    def profile(p):
-        i = profile_index.get(id(p))
+    def profile(d: tuple[str, str] | None) -> int | None:
+        if d is None:
+            return None
+        i = profile_index.get(d[0])
         if i is None:
-            i = profile_index[id(p)] = len(profiles)
-            profiles.append(p)
+            i = profile_index[d[0]] = len(profiles)
+            profiles.append(_PROFILES[d[0]])
         return i
-
-    def ref(d):
-        return text(d[0]), d[1]
 
     variants, failed = [], {}
     for vid in ids:
         try:
-            v = variant_docs(base, names, combos[vid], _DOCS, f"{src}: variant {vid}")
+            v = variant(base, base_overrides, names, combos[vid], f"{src}: variant {vid}")
         except SpecError as e:
             failed[vid] = str(e)
             continue
-        variants.append((ref(v["train"]), ref(v["topology"]), None if v["track"] is None else ref(v["track"]),
-                         None if v["profile"] is None else profile(v["profile"]),
-                         (text(v["plan_options"]), []), (text(v["options"]), [])))
-    return (texts, profiles, variants), failed
+        d = v["docs"]
+        variants.append({"train": text(d["train"]), "topology": text(d["topology"]),
+                         "train_topology": text(d["train_topology"]), "track": text(d["track"]),
+                         "profile": profile(d["profile"]), "options": None, "plan_options": None,
+                         "overrides": v["overrides"]})
+    return (texts, sources, profiles, variants), failed
 
 
 def chunk_table(chunk_id: int, ids, failed: dict, result, indicators) -> dict:
@@ -341,8 +257,6 @@ def chunk_table(chunk_id: int, ids, failed: dict, result, indicators) -> dict:
 def _write_part(out: Path, chunk_id: int, columns: dict, names, combos_by_id) -> None:
     import pandas as pd
 
-    from .report.writer import atomic
-
     df = pd.DataFrame(columns)
     for j, name in enumerate(names):
         df.insert(1 + j, name, [_plain(combos_by_id[v][j]) for v in df["variant"]])
@@ -368,7 +282,7 @@ def run_sweep(sweep, out_dir, workers: int = 2, scheduler: str | None = None, in
     if parts.exists() and any(parts.glob("part-*.parquet")) and not resume:
         raise SpecError([(str(out), "", "holds results of a sweep already: use --resume to go on, or another folder")])
     parts.mkdir(parents=True, exist_ok=True)
-    base, names, combos = _prepared(doc, src)
+    _, names, combos, _ = _prepared(doc, src)
     indicators = doc.get("indicators") or DEFAULT_INDICATORS
     size = int(chunk or doc.get("chunk") or 32)
     chunks = [list(range(i, min(i + size, len(combos)))) for i in range(0, len(combos), size)]
@@ -441,8 +355,6 @@ def run_sweep(sweep, out_dir, workers: int = 2, scheduler: str | None = None, in
                 cluster.close()
     table = pd.concat([pd.read_parquet(p) for p in sorted(parts.glob("part-*.parquet"))], ignore_index=True)
     table = table.sort_values("variant", kind="stable").reset_index(drop=True)
-    from .report.writer import atomic
-
     atomic(out / "results.parquet", lambda p: table.to_parquet(p, index=False))
     atomic(out / "results.csv", lambda p: table.to_csv(p, index=False))
     return table
@@ -455,8 +367,6 @@ def plot_sweep(table, names, out_dir, indicators=("energy_pantograph_net_kwh", "
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     import pandas as pd
-
-    from .report.writer import atomic
 
     files = []
     ok = table[table["status"] == "ok"]

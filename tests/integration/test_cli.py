@@ -75,7 +75,7 @@ def _bad_train(tmp_path, mutate):
 
 
 BAD_TRAINS = {
-    "missing field": (lambda t: t["vehicle"].pop("mass_t"), "missing field `mass_t`"),
+    "missing field": (lambda t: t["vehicle"].pop("mass_t"), "vehicle.mass_t: required field 'mass_t' is missing"),
     "wrong type": (lambda t: t["vehicle"].__setitem__("mass_t", "heavy"), "vehicle.mass_t"),
     "efficiency above 1": (lambda t: t["components"]["motor"]["efficiency"]["values"][3].__setitem__(2, 1.7),
                            "components.motor.efficiency.values[3][2]: efficiency 1.7 is outside (0, 1]"),

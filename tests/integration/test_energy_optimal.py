@@ -28,7 +28,7 @@ def test_plan_command_refuses_optimal_options_in_other_modes():
 def test_pantograph_objective_saves_at_the_pantograph():
     kw = dict(train="metro_750v", track="yizhuang_metro")
     coasting = railwatt.run(mode="coasting", **kw).simulation.summary
-    optimal = railwatt.run(mode="energy-optimal", plan_options={"objective": "pantograph"}, **kw)
+    optimal = railwatt.run(mode="energy-optimal", objective="pantograph", **kw)
     s = optimal.simulation.summary
     assert s["energy_balance_residual"] <= 1e-9 and s["vehicle_balance_residual"] <= 1e-9
     assert optimal.plan.summary["objective"] == "pantograph"

@@ -50,7 +50,7 @@ def test_validate_lists_every_problem(tmp_path):
     f = tmp_path / "bad.yaml"
     f.write_text(yaml.safe_dump(t))
     r = cli("validate", str(f))
-    assert r.returncode == 1
+    assert r.returncode == 2
     for field in ("vehicle.mass_t", "components.gearbox.efficiency", "components.motor.efficiency.values[2][1]"):
         assert f"{f}: {field}:" in r.stdout, r.stdout
     assert "3 problems" in r.stderr

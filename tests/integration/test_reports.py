@@ -25,8 +25,9 @@ ENERGIES = ["energy_pantograph_consumed_kwh", "energy_pantograph_regenerated_kwh
 @pytest.fixture(scope="module")
 def default_outputs(tmp_path_factory):
     out = tmp_path_factory.mktemp("out")
-    scen, _ = load_scenario()
-    plan, sim = run_scenario(scen)
+    scen = load_scenario()
+    res = run_scenario(scen)
+    plan, sim = res.plan, res.simulation
     files = write_outputs(out, ["xlsx", "html", "csv", "parquet", "json", "png"], sim, plan, scen)
     return out, plan, sim, files
 

@@ -32,7 +32,7 @@ def test_rows_match_single_runs_and_do_not_depend_on_workers(tmp_path):
     assert len(one) == 6 and (one["status"] == "ok").all()
     assert _values(one).equals(_values(two)) and _values(one).equals(_values(dask))
     # each row is the run of that variant, to the last bit
-    direct = railwatt.run(season="winter", storage="none", plan_options=None,
+    direct = railwatt.run(season="winter", storage="none",
                           train={**railwatt.load_train(), "vehicle": {**railwatt.load_train()["vehicle"], "mass_t": 140}})
     row = one[(one["train.vehicle.mass_t"] == 140) & (one["general_inputs.season"] == "winter")].iloc[0]
     assert row["energy_pantograph_net_kwh"] == direct.simulation.summary["energy_pantograph_net_kwh"]
@@ -93,7 +93,7 @@ def test_sweep_command(tmp_path):
     assert list(t["train.vehicle.mass_t"]) == [110.0, 120.0, 130.0]
     assert (tmp_path / "o" / "sweep_train.vehicle.mass_t.png").exists()
     bad = tmp_path / "b.yaml"
-    bad.write_text("axes:\n  - {path: vehicle.mass_t, values: [1]}\n")
+    bad.write_text("axes:\n  - {path: general_inputs.seasons, values: [winter]}\n")
     r = subprocess.run([sys.executable, "-m", "railwatt", "sweep", str(bad), "--in-process"], capture_output=True,
                        text=True, timeout=60)
     assert r.returncode == 2 and "axes[0].path" in r.stderr

@@ -30,14 +30,15 @@ pub struct Variant {
 }
 
 /// The variants of a study, with the documents and profiles they refer to, the summary
-/// indicators to keep (any numeric field of [`crate::Summary`]) and where the documents come from.
+/// indicators to keep (any numeric field of [`crate::Summary`]) and where each text came from
+/// (`sources`, by text index: a file, to name it in messages).
 #[derive(Debug, Clone, Default)]
 pub struct Batch {
     pub texts: Vec<String>,
+    pub sources: Vec<String>,
     pub profiles: Vec<ProfileSpec>,
     pub variants: Vec<Variant>,
     pub indicators: Vec<String>,
-    pub sources: BTreeMap<String, String>,
 }
 
 /// What a variant gives: its indicators in the batch's order (NaN for a field that is not a number
@@ -171,5 +172,8 @@ fn resolve(batch: &Batch, bases: &[std::result::Result<Value, String>], v: &Vari
     };
     let (topology, train_topology, track, options, plan_options) = docs;
     let task = if v.track.is_some() { Task::PlanAndSimulate } else { Task::Simulate };
-    case::resolve(CaseDocs { train, topology, train_topology, track, options, plan_options, overrides: &v.overrides, sources: &batch.sources }, task)
+    let named = [("train", Some(v.train)), ("topology", v.topology), ("train_topology", v.train_topology), ("track", v.track)];
+    let sources: BTreeMap<String, String> =
+        named.iter().filter_map(|(doc, i)| Some((doc.to_string(), batch.sources.get((*i)?)?.clone()))).filter(|(_, s)| !s.is_empty()).collect();
+    case::resolve(CaseDocs { train, topology, train_topology, track, options, plan_options, overrides: &v.overrides, sources: &sources }, task)
 }

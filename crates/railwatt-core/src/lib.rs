@@ -28,9 +28,7 @@ pub use spec::case::{Case, CaseSpec, Override, Task};
 /// case has no track. Returns the plan (when planned) and the results, or every problem found in
 /// any of the case's documents.
 pub fn run_case(case: &CaseSpec, profile: Option<&spec::ProfileSpec>) -> Result<(Option<planner::Plan>, Results)> {
-    let task = if case.track.is_some() { Task::PlanAndSimulate } else { Task::Simulate };
-    let case = spec::case::resolve(case.docs(), task)?;
-    run_resolved(&case, profile)
+    run_resolved(&spec::case::resolve(case.docs(), case.task())?, profile)
 }
 
 /// Runs a resolved case (see [`run_case`]).
@@ -75,8 +73,7 @@ pub fn plan_case(case: &CaseSpec) -> Result<(planner::Plan, Vec<String>)> {
 /// Every problem of a case without running it: its documents, the chain its train and topology
 /// make, its track and its profile.
 pub fn validate_case(case: &CaseSpec, profile: Option<&spec::ProfileSpec>) -> Vec<SpecIssue> {
-    let task = if case.track.is_some() { Task::PlanAndSimulate } else { Task::Simulate };
-    let resolved = match spec::case::resolve(case.docs(), task) {
+    let resolved = match spec::case::resolve(case.docs(), case.task()) {
         Ok(c) => c,
         Err(e) => return e.issues().to_vec(),
     };
@@ -189,7 +186,7 @@ pub fn validate_document(kind: &str, json: &str, train: Option<&str>) -> Vec<Spe
         "track" => checked::<spec::track::TrackSpec>("track", &value, |k, is| k.validate(is)),
         "profile" => checked::<spec::ProfileSpec>("profile", &value, |p, is| p.validate(is)),
         "options" => checked::<spec::SimulationOptions>("options", &value, |o, is| o.validate(is)),
-        "plan_options" => checked::<planner::PlanOptions>("plan_options", &value, |_, _| {}),
+        "plan_options" => checked::<planner::PlanOptions>("plan_options", &value, |o, is| o.validate(is)),
         other => vec![SpecIssue::new("", "", format!("unknown document kind '{other}'"))],
     }
 }
@@ -197,11 +194,6 @@ pub fn validate_document(kind: &str, json: &str, train: Option<&str>) -> Vec<Spe
 /// Every structural problem of a document, and the problems of the values that were given.
 fn checked<T: serde::de::DeserializeOwned>(kind: &str, value: &serde_json::Value, check: impl Fn(&T, &mut error::Issues)) -> Vec<SpecIssue> {
     let p = spec::parse_all::<T>(kind, value);
-    let mut issues = p.issues;
-    if let Some(t) = &p.value {
-        let mut is = error::Issues::new(kind);
-        check(t, &mut is);
-        issues.extend(is.list.into_iter().filter(|i| !p.stand_ins.iter().any(|s| spec::path::is_within(&i.path, s))));
-    }
-    issues
+    let values = p.value_issues(kind, check);
+    p.issues.into_iter().chain(values).collect()
 }

@@ -71,7 +71,8 @@ fn overrides_reach_every_document_and_the_scenario_sections() {
     assert_eq!(target("general_inputs.plan_options.time_margin_percent").unwrap(), ("plan_options", "time_margin_percent"));
     assert_eq!(target("topology_specification.storage_control.a_split").unwrap(), ("options", "storage_control.a_split"));
     assert_eq!(target("track.rows[3].speed_limit_kmh").unwrap(), ("track", "rows[3].speed_limit_kmh"));
-    assert!(target("general_inputs.train").is_err() && target("vehicle.mass_t").is_err());
+    assert!(target("general_inputs.train").is_err() && target("").is_err());
+    assert_eq!(target("vehicle.mass_t").unwrap(), ("train", "vehicle.mass_t"));
     // the same as the document changed by hand, to the bit
     let mut t = train("regional_emu_15kv");
     t.vehicle.mass_t = 140.0;

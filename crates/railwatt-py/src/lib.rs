@@ -8,7 +8,6 @@ use pyo3::types::{PyBytes, PyDict};
 use railwatt_core::planner::Plan;
 use railwatt_core::spec::ProfileSpec;
 use railwatt_core::{CaseSpec, Error, Override};
-use std::collections::BTreeMap;
 
 create_exception!(_core, SpecError, PyValueError, "An input is invalid; args[1] lists (document, path, message).");
 create_exception!(_core, SimulationError, PyRuntimeError, "A valid input could not be simulated.");
@@ -94,27 +93,33 @@ fn case_from(text: &str) -> PyResult<CaseSpec> {
     railwatt_core::spec::from_json::<CaseSpec>("case", text).map_err(to_py)
 }
 
-/// run_case(case_json, profile=None) -> (steps or None, plan_summary_json or None, names, data, summary_json)
+/// run_case(case_json, profile=None) -> (steps or None, plan_summary_json or None, names, data, summary_json, used_json)
 ///
 /// `case`: a [`CaseSpec`] as JSON. `profile` maps column names (`time_s`, `speed_mps`, optional
 /// `position_m`, `gradient_permille`, `curve_radius_m`, `tunnel`, `neutral_section`,
 /// `electrified`) to little-endian float64 bytes; it is simulated when the case has no track.
-/// `data` holds every result column one after the other, one float64 per step.
+/// `data` holds every result column one after the other, one float64 per step. `used`: the
+/// documents as used (train, topology, options, plan_options), every override applied.
 #[pyfunction]
 #[pyo3(signature = (case, profile=None))]
 fn run_case<'py>(py: Python<'py>, case: &str, profile: Option<&Bound<'py, PyDict>>) -> PyResult<RunOut<'py>> {
     let case = case_from(case)?;
     let profile = profile.map(profile_from_dict).transpose()?;
-    let (plan, res) = py.allow_threads(|| railwatt_core::run_case(&case, profile.as_ref())).map_err(to_py)?;
+    let (case, plan, res) = py
+        .allow_threads(|| {
+            let case = railwatt_core::spec::case::resolve(case.docs(), case.task())?;
+            railwatt_core::run_resolved(&case, profile.as_ref()).map(|(plan, res)| (case, plan, res))
+        })
+        .map_err(to_py)?;
     let (steps, plan_summary) = match &plan {
         Some(p) => (Some(plan_steps(py, p)?), Some(json(&p.summary())?)),
         None => (None, None),
     };
     let (names, data, summary) = results_to_py(py, res)?;
-    Ok((steps, plan_summary, names, data, summary))
+    Ok((steps, plan_summary, names, data, summary, json(&case.documents())?))
 }
 
-type RunOut<'py> = (Option<Table<'py>>, Option<String>, Vec<String>, Bound<'py, PyBytes>, String);
+type RunOut<'py> = (Option<Table<'py>>, Option<String>, Vec<String>, Bound<'py, PyBytes>, String, String);
 
 /// plan_case(case_json, sample_s=None) -> (steps, samples or None, summary_json, warnings)
 #[pyfunction]
@@ -141,6 +146,13 @@ fn validate_case(case: &str, profile: Option<&Bound<'_, PyDict>>) -> PyResult<Ve
 }
 
 type Issue = (String, String, String);
+
+/// override_target(path) -> (document, path within it): what an override path changes; a
+/// SpecError naming the path when it changes nothing.
+#[pyfunction]
+fn override_target(path: &str) -> PyResult<(String, String)> {
+    railwatt_core::spec::case::target(path).map(|(d, r)| (d.to_string(), r.to_string())).map_err(|m| to_py(Error::spec("", path, m)))
+}
 
 /// option_schemas() -> JSON text: the schemas of the simulation options (`options`) and of the
 /// planner options (`plan_options`).
@@ -177,23 +189,23 @@ struct PyVariant {
     overrides: Vec<(String, String, String)>,
 }
 
-/// batch(texts, profiles, variants, indicators, threads, sources) -> (errors, values, plan_durations)
+/// batch(texts, sources, profiles, variants, indicators, threads) -> (errors, values, plan_durations)
 ///
-/// `texts`: the distinct JSON documents; `profiles`: profile dicts of float64 bytes; each variant a
+/// `texts`: the distinct JSON documents, `sources` where each came from; `profiles`: profile dicts of float64 bytes; each variant a
 /// dict with the keys of a case (`train`, `topology`, `train_topology`, `track`, `options`,
 /// `plan_options`: text indices or None; `profile`: a profile index or None; `overrides`: a list
-/// of (path, JSON value, origin)); `sources`: where each document came from. Per variant: its
+/// of (path, JSON value, origin)). Per variant: its
 /// error message or None, its indicators (one row of little-endian float64 in `values`), its
 /// plan's running time or None.
 #[pyfunction]
 fn batch<'py>(
     py: Python<'py>,
     texts: Vec<String>,
+    sources: Vec<String>,
     profiles: Vec<Bound<'py, PyDict>>,
     variants: Vec<PyVariant>,
     indicators: Vec<String>,
     threads: usize,
-    sources: BTreeMap<String, String>,
 ) -> PyResult<(Vec<Option<String>>, Bound<'py, PyBytes>, Vec<Option<f64>>)> {
     use railwatt_core::batch::{Batch, Variant};
     let mut bad = Vec::new();
@@ -264,6 +276,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(plan_case, m)?)?;
     m.add_function(wrap_pyfunction!(validate_case, m)?)?;
     m.add_function(wrap_pyfunction!(option_schemas, m)?)?;
+    m.add_function(wrap_pyfunction!(override_target, m)?)?;
     m.add_function(wrap_pyfunction!(validate, m)?)?;
     m.add_function(wrap_pyfunction!(batch, m)?)?;
     m.add("SpecError", m.py().get_type::<SpecError>())?;

@@ -1,21 +1,25 @@
-"""Writing tables, atomically (see ``railwatt.report.writer.atomic``)."""
+"""Writing tables, atomically (see ``railwatt.io.atomic``)."""
 
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+from ..errors import SpecError
+from .atomic import atomic
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 
-def write_table(df, path) -> None:
-    from ..report.writer import atomic
-
+def write_table(df: pd.DataFrame, path: str | Path) -> None:
+    """Writes a table as .csv, .xlsx or .parquet (by the suffix)."""
     path = Path(path)
     suffix = path.suffix.lower()
     if suffix not in (".csv", ".parquet", ".xlsx"):
-        from ..errors import SpecError
-
         raise SpecError([(str(path), "", "tables can be written as .csv, .xlsx or .parquet")])
 
-    def write(tmp):
+    def write(tmp: str) -> None:
         if suffix == ".csv":
             df.to_csv(tmp, index=False)
         elif suffix == ".xlsx":

@@ -5,31 +5,22 @@ file where a good one was, nor a partial file that looks complete."""
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from pathlib import Path
+
+from typing import TYPE_CHECKING, Callable, Sequence
+
+from ..errors import SpecError
+from ..io.atomic import atomic
+
+if TYPE_CHECKING:
+    from ..results import PlanResult, SimulationResult
+    from ..scenario import Scenario
 
 FORMATS = ("xlsx", "html", "csv", "parquet", "json", "png")
 
 
-def atomic(path: Path, write) -> Path:
-    """Calls ``write(tmp_path)`` and renames the result to ``path``."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=f".part{path.suffix}", dir=path.parent)
-    os.close(fd)
-    try:
-        write(tmp)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
-
-
-def write_outputs(out_dir, formats, result, plan=None, scenario=None, progress=None) -> list[Path]:
+def write_outputs(out_dir: str | Path, formats: Sequence[str], result: SimulationResult, plan: PlanResult | None = None,
+                  scenario: Scenario | None = None, progress: Callable[[str], None] | None = None) -> list[Path]:
     """Writes the requested formats; returns the files written."""
     from .. import __version__
     from .tables import section_table, summary_table
@@ -38,12 +29,10 @@ def write_outputs(out_dir, formats, result, plan=None, scenario=None, progress=N
     say = progress or (lambda msg: None)
     unknown = [f for f in formats if f not in FORMATS]
     if unknown:
-        from ..errors import SpecError
-
         raise SpecError([("--format", unknown[0], f"unknown format (use {', '.join(FORMATS)})")])
     summary = summary_table(result, plan)
     sections = section_table(result, plan)
-    inputs = {"railwatt_version": __version__, "scenario": scenario, "train": result.inputs.train,
+    inputs = {"railwatt_version": __version__, "scenario": scenario.document if scenario else None, "train": result.inputs.train,
               "topology": result.inputs.topology, "track_or_profile": result.inputs.sources.get("profile"),
               "options": result.inputs.options}
     written = []
@@ -63,7 +52,7 @@ def write_outputs(out_dir, formats, result, plan=None, scenario=None, progress=N
         elif fmt == "xlsx":
             from .xlsx import write_workbook
 
-            std = (scenario or {}).get("output_specification", {}).get("standard_output")
+            std = scenario.output.get("standard_output") if scenario else None
             written.append(atomic(out / "results.xlsx", lambda p: write_workbook(p, result, plan, summary, sections, inputs, std)))
         elif fmt == "html":
             from .html import write_html

@@ -108,29 +108,9 @@ pub fn plan(veh: &Vehicle, track: &TrackSpec, opts: &PlanOptions) -> Result<Plan
 /// pantograph objective.
 pub fn plan_with(veh: &Vehicle, track: &TrackSpec, opts: &PlanOptions, pantograph: Option<&PantographMap>) -> Result<Plan> {
     let line = compile_track(track)?;
-    let mut is = Issues::new("options");
-    is.positive_upto("max_step_m", opts.max_step_m, 1000.0);
-    is.positive_upto("tolerance_s", opts.tolerance_s, 60.0);
-    is.within("remotor_fraction", opts.remotor_fraction, 0.0, 1.0);
-    is.positive_upto("speed_step_mps", opts.speed_step_mps, 2.0);
-    if let Some(p) = opts.max_power_unelectrified_kw {
-        is.positive_upto("max_power_unelectrified_kw", p, 1e5);
-    }
+    let mut is = Issues::new("plan_options");
+    opts.validate(&mut is);
     let optimal = opts.mode == Mode::EnergyOptimal;
-    for (field, given) in [("total_time_s", opts.total_time_s.is_some()), ("time_margin_percent", opts.time_margin_percent.is_some())] {
-        if given && !optimal {
-            is.push(field, "a total running time is distributed over the sections only in energy-optimal mode");
-        }
-    }
-    if opts.total_time_s.is_some() && opts.time_margin_percent.is_some() {
-        is.push("time_margin_percent", "give either total_time_s or time_margin_percent, not both");
-    }
-    if let Some(t) = opts.total_time_s {
-        is.positive_upto("total_time_s", t, 1e7);
-    }
-    if let Some(m) = opts.time_margin_percent {
-        is.within("time_margin_percent", m, 0.0, 1000.0);
-    }
     if optimal && opts.objective == Objective::Pantograph && pantograph.is_none() {
         is.push("objective", "the pantograph objective needs the train's traction chain (plan with a topology and simulation options)");
     }
@@ -193,7 +173,7 @@ pub fn plan_with(veh: &Vehicle, track: &TrackSpec, opts: &PlanOptions, pantograp
             let running = t - dwells;
             if running < all_out_total - opts.tolerance_s {
                 return Err(Error::spec(
-                    "options",
+                    "plan_options",
                     "total_time_s",
                     format!(
                         "{t:.1} s is less than the all-out running time {all_out_total:.1} s plus the dwells {dwells:.1} s: the run cannot be that fast"

@@ -7,11 +7,12 @@ use super::parse::{parse_all, Parsed};
 use super::path::{is_within, join, set_path};
 use super::plan_options::{Mode, Objective, PlanOptions};
 use super::{track::TrackSpec, SimulationOptions, TopologySpec, TrainSpec};
-use crate::error::{Error, Issues, Result, SpecIssue};
+use crate::error::{Error, Result, SpecIssue};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use std::borrow::Cow;
 use std::collections::BTreeMap;
+use std::sync::OnceLock;
 
 /// A case as the front ends give it: every document already read (library names and files resolved
 /// by the front end), as JSON values.
@@ -66,6 +67,11 @@ pub struct CaseDocs<'a> {
 }
 
 impl CaseSpec {
+    /// What running the case does: plan and simulate with a track, else simulate a profile.
+    pub fn task(&self) -> Task {
+        if self.track.is_some() { Task::PlanAndSimulate } else { Task::Simulate }
+    }
+
     pub fn docs(&self) -> CaseDocs<'_> {
         CaseDocs {
             train: &self.train,
@@ -109,6 +115,11 @@ pub struct Case {
 }
 
 impl Case {
+    /// The documents as used, every override applied (for the record of a run's inputs).
+    pub fn documents(&self) -> Value {
+        serde_json::json!({"train": self.train, "topology": self.topology, "options": self.options, "plan_options": self.plan_options})
+    }
+
     /// The error with each problem named where it was given (see [`locate`]).
     pub fn named(&self, e: Error) -> Error {
         match e {
@@ -148,7 +159,8 @@ fn locate(mut i: SpecIssue, sets: &[FieldSet], sources: &BTreeMap<String, String
 /// The documents of a case, as override paths name them.
 pub const PARTS: [&str; 5] = ["train", "topology", "track", "options", "plan_options"];
 
-/// The document an override changes and the path within it. Besides the documents' own names,
+/// The document an override changes and the path within it (a path that names no document is the
+/// train's). Besides the documents' own names,
 /// the sections of a scenario (the manual's input workbook) may be named: a field of
 /// `general_inputs` or `topology_specification` is a simulation option, except
 /// `trajectory_mode` (the planner's `mode`) and `plan_options`.
@@ -157,6 +169,16 @@ pub fn target(path: &str) -> std::result::Result<(&'static str, &str), String> {
     if let Some(part) = PARTS.iter().find(|p| **p == head) {
         return Ok((part, rest));
     }
+    let option = |section: &str, field: &str| -> std::result::Result<(), String> {
+        if simulation_option_names().iter().any(|n| n == field) {
+            return Ok(());
+        }
+        let mut known: Vec<String> = simulation_option_names().to_vec();
+        if section == "general_inputs" {
+            known.extend(GENERAL_FIELDS.iter().map(|s| s.to_string()));
+        }
+        Err(format!("unknown field '{field}' of {section}{}", super::parse::hint(field, &known)))
+    };
     match head {
         "general_inputs" => {
             let (field, below) = split_head(rest);
@@ -167,15 +189,29 @@ pub fn target(path: &str) -> std::result::Result<(&'static str, &str), String> {
                     Err(format!("general_inputs.{field} names a document: it is read by the front end, not set as a field"))
                 }
                 "" => Err("general_inputs: name one of its fields".to_string()),
-                _ => Ok(("options", rest)),
+                _ => option(head, field).map(|()| ("options", rest)),
             }
         }
-        "topology_specification" if !rest.is_empty() => Ok(("options", rest)),
-        _ => Err(format!(
+        "topology_specification" if !rest.is_empty() => option(head, split_head(rest).0).map(|()| ("options", rest)),
+        "" | "topology_specification" => Err(format!(
             "a path starts with the document it changes: {}, general_inputs or topology_specification",
             PARTS.join(", ")
         )),
+        // a path without a document is the train's, as `--set vehicle.mass_t=140` has always meant
+        _ => Ok(("train", path)),
     }
+}
+
+/// The fields of a scenario's general inputs besides the simulation options.
+pub const GENERAL_FIELDS: [&str; 6] = ["train", "topology", "track", "profile", "trajectory_mode", "plan_options"];
+
+/// The names of the simulation options, from their schema.
+fn simulation_option_names() -> &'static [String] {
+    static NAMES: OnceLock<Vec<String>> = OnceLock::new();
+    NAMES.get_or_init(|| {
+        let schema = serde_json::to_value(schemars::schema_for!(SimulationOptions)).unwrap_or_default();
+        schema.get("properties").and_then(Value::as_object).map(|m| m.keys().cloned().collect()).unwrap_or_default()
+    })
 }
 
 fn split_head(path: &str) -> (&str, &str) {
@@ -261,11 +297,6 @@ pub fn resolve<'a>(docs: CaseDocs<'a>, task: Task) -> Result<Case> {
         "topology" => src(topology_doc),
         other => src(other),
     };
-    let check = |part: &str, f: &dyn Fn(&mut Issues)| -> Vec<SpecIssue> {
-        let mut is = Issues::new(part);
-        f(&mut is);
-        is.list
-    };
 
     let structural = !train.issues.is_empty()
         || topo.as_ref().is_some_and(|p| !p.issues.is_empty())
@@ -284,15 +315,11 @@ pub fn resolve<'a>(docs: CaseDocs<'a>, task: Task) -> Result<Case> {
     found.extend(plan.issues.iter().cloned());
     if structural || !issues.is_empty() {
         // the values that were given are checked too, so that one pass names everything
-        let kept = |p: &[String], list: Vec<SpecIssue>| -> Vec<SpecIssue> { list.into_iter().filter(|i| !p.iter().any(|s| is_within(&i.path, s))).collect() };
-        if let Some(t) = &train.value {
-            found.extend(kept(&train.stand_ins, check("train", &|is| t.validate(is))));
-        }
-        if let Some(o) = &opts.value {
-            found.extend(kept(&opts.stand_ins, check("options", &|is| o.validate(is))));
-        }
-        if let Some(Parsed { value: Some(k), stand_ins, .. }) = &track {
-            found.extend(kept(stand_ins, check("track", &|is| k.validate(is))));
+        found.extend(train.value_issues("train", |t, is| t.validate(is)));
+        found.extend(opts.value_issues("options", |o, is| o.validate(is)));
+        found.extend(plan.value_issues("plan_options", |o, is| o.validate(is)));
+        if let Some(k) = &track {
+            found.extend(k.value_issues("track", |k, is| k.validate(is)));
         }
     }
     let sets: Vec<FieldSet> = by_part

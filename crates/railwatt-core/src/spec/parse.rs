@@ -31,21 +31,55 @@ pub struct Parsed<T> {
     pub value: Option<T>,
     pub issues: Vec<SpecIssue>,
     pub stand_ins: Vec<String>,
+    /// The document with other stand-ins, to tell the checks about given values from those about
+    /// stand-ins (see [`Parsed::value_issues`]).
+    other: Option<T>,
+}
+
+impl<T> Parsed<T> {
+    /// The problems of the values that were given: `check` run on the document, without those at
+    /// a stand-in's path and those that change with the stand-ins (a check relating a given value
+    /// to a missing one).
+    pub fn value_issues(&self, doc: &str, check: impl Fn(&T, &mut crate::error::Issues)) -> Vec<SpecIssue> {
+        let run = |t: &T| {
+            let mut is = crate::error::Issues::new(doc);
+            check(t, &mut is);
+            is.list
+        };
+        let Some(t) = &self.value else { return Vec::new() };
+        let found = run(t);
+        if self.stand_ins.is_empty() {
+            return found;
+        }
+        let other = self.other.as_ref().map(run).unwrap_or_default();
+        found.into_iter().filter(|i| other.contains(i) && !self.stand_ins.iter().any(|s| super::path::is_within(&i.path, s))).collect()
+    }
 }
 
 /// Parses `value` as a `T`, collecting every structural problem (see [`Parsed`]).
 pub fn parse_all<T: DeserializeOwned>(doc: &str, value: &Value) -> Parsed<T> {
     if let Ok(t) = T::deserialize(value) {
-        return Parsed { value: Some(t), issues: Vec::new(), stand_ins: Vec::new() };
+        return Parsed { value: Some(t), issues: Vec::new(), stand_ins: Vec::new(), other: None };
     }
     let mut v = value.clone();
     let mut issues: Vec<SpecIssue> = Vec::new();
-    let mut stand_ins = Vec::new();
+    let mut stand_ins: Vec<String> = Vec::new();
     // each round sets one problem aside; a document has far fewer than this
     for _ in 0..200 {
         let Some((issue, raw)) = first_issue::<T>(doc, &v) else {
             let value = T::deserialize(&v).ok();
-            return Parsed { value, issues, stand_ins };
+            // the same stand-ins, with other numbers
+            let mut w = v.clone();
+            for s in &stand_ins {
+                if let Some(n) = get_path_mut(&mut w, s.as_str()).filter(|n| n.is_number()) {
+                    *n = match n.as_u64() {
+                        Some(u) => json!(u * 1000 + 7),
+                        None => json!(n.as_f64().unwrap_or(1.0) * 1000.0 + 7.0),
+                    };
+                }
+            }
+            let other = T::deserialize(&w).ok();
+            return Parsed { value, issues, stand_ins, other };
         };
         if issues.iter().any(|i| i.path == issue.path && i.message == issue.message) {
             break; // no progress: the rest would repeat it
@@ -61,7 +95,7 @@ pub fn parse_all<T: DeserializeOwned>(doc: &str, value: &Value) -> Parsed<T> {
             None => break,
         }
     }
-    Parsed { value: None, issues, stand_ins }
+    Parsed { value: None, issues, stand_ins, other: None }
 }
 
 enum SetAside {
@@ -186,7 +220,7 @@ fn backticked(s: &str) -> Vec<String> {
 }
 
 /// " (did you mean 'x'?)" for the closest known name, or the known names when none is close.
-fn hint(given: &str, known: &[String]) -> String {
+pub(crate) fn hint(given: &str, known: &[String]) -> String {
     match closest(given, known) {
         Some(k) => format!(" (did you mean '{k}'?)"),
         None if known.is_empty() => String::new(),
@@ -234,6 +268,7 @@ mod tests {
 
     #[derive(Debug, Deserialize)]
     #[serde(deny_unknown_fields)]
+    #[allow(dead_code)] // only parsed
     struct Inner {
         ratio: f64,
         #[serde(default)]
@@ -241,6 +276,7 @@ mod tests {
     }
     #[derive(Debug, Deserialize)]
     #[serde(deny_unknown_fields)]
+    #[allow(dead_code)] // only parsed
     struct Doc {
         mass_t: f64,
         length_m: f64,

@@ -117,3 +117,31 @@ impl Default for PlanOptions {
     }
 }
 
+
+impl PlanOptions {
+    /// Checks every option; collects every problem.
+    pub fn validate(&self, is: &mut crate::error::Issues) {
+        is.positive_upto("max_step_m", self.max_step_m, 1000.0);
+        is.positive_upto("tolerance_s", self.tolerance_s, 60.0);
+        is.within("remotor_fraction", self.remotor_fraction, 0.0, 1.0);
+        is.positive_upto("speed_step_mps", self.speed_step_mps, 2.0);
+        if let Some(p) = self.max_power_unelectrified_kw {
+            is.positive_upto("max_power_unelectrified_kw", p, 1e5);
+        }
+        let optimal = self.mode == Mode::EnergyOptimal;
+        for (field, given) in [("total_time_s", self.total_time_s.is_some()), ("time_margin_percent", self.time_margin_percent.is_some())] {
+            if given && !optimal {
+                is.push(field, "a total running time is distributed over the sections only in energy-optimal mode");
+            }
+        }
+        if self.total_time_s.is_some() && self.time_margin_percent.is_some() {
+            is.push("time_margin_percent", "give either total_time_s or time_margin_percent, not both");
+        }
+        if let Some(t) = self.total_time_s {
+            is.positive_upto("total_time_s", t, 1e7);
+        }
+        if let Some(m) = self.time_margin_percent {
+            is.within("time_margin_percent", m, 0.0, 1000.0);
+        }
+    }
+}

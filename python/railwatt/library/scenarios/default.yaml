@@ -1,7 +1,6 @@
 # The embedded default scenario, in the layout of the manual's input workbook (3.2.1).
 general_inputs:
   train: regional_emu_15kv
-  topology: T01
   track: regional_140
   trajectory_mode: coasting
   season: autumn-spring

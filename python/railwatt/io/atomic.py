@@ -1,0 +1,27 @@
+"""Writing a file atomically: beside its target under a temporary name, renamed into place when
+complete, so that an interrupted or failed write never leaves a half-written file where a good one
+was, nor a partial file that looks complete."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+from typing import Callable
+
+
+def atomic(path: Path, write: Callable[[str], object]) -> Path:
+    """Calls ``write(tmp_path)`` and renames the result to ``path``."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=f".part{path.suffix}", dir=path.parent)
+    os.close(fd)
+    try:
+        write(tmp)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path

@@ -1,0 +1,136 @@
+"""The options of a run, the simulation's and the planner's, as the core defines them: their names,
+types, choices, defaults and help come from the core's JSON schemas, so that the API, the command
+line, scenarios and sweeps offer the same options under the same names, and a new option in the
+core appears everywhere at once."""
+
+from __future__ import annotations
+
+import difflib
+import functools
+import json
+import math
+from dataclasses import dataclass
+from typing import Any, Mapping
+
+from . import _core
+from .errors import SpecError
+
+#: a changed field as the core takes it: (path, value, where it was given)
+Override = tuple[str, Any, str]
+
+
+@dataclass(frozen=True)
+class Option:
+    """One option: ``name`` as the API and the command line call it, ``path`` in the case
+    (``options.season``, ``options.storage_control.charge_target_soc``, ``plan_options.mode``)."""
+
+    name: str
+    path: str
+    kind: str  # "flag", "number", "choice" or "choice-or-number"
+    choices: tuple[str, ...]
+    default: Any
+    help: str
+
+
+@functools.lru_cache(maxsize=1)
+def catalogue() -> dict[str, Option]:
+    """Every option by name: the fields of the simulation and planner options, and the fields of
+    their nested mappings (``storage_control``) by their own names."""
+    out: dict[str, Option] = {}
+    for part, schema in json.loads(_core.option_schemas()).items():
+        defs = schema.get("$defs", {})
+        _collect(out, part, schema, defs)
+    return out
+
+
+def _collect(out: dict[str, Option], prefix: str, schema: dict, defs: dict) -> None:
+    for name, prop in schema.get("properties", {}).items():
+        ref = _deref(prop, defs)
+        path = f"{prefix}.{name}"
+        if ref.get("type") == "object":
+            _collect(out, path, ref, defs)
+            continue
+        help_text = " ".join((prop.get("description") or ref.get("description") or "").split())
+        kind, choices = _kind(ref)
+        if name in out:
+            raise RuntimeError(f"option {name} is defined twice ({out[name].path}, {path})")
+        out[name] = Option(name, path, kind, choices, prop.get("default"), help_text)
+
+
+def _deref(prop: dict, defs: dict) -> dict:
+    ref = prop.get("$ref")
+    return defs[ref.rsplit("/", 1)[1]] if ref else prop
+
+
+def _kind(schema: dict) -> tuple[str, tuple[str, ...]]:
+    variants = schema.get("oneOf") or schema.get("anyOf") or [schema]
+    choices: list[str] = []
+    number = boolean = False
+    for v in variants:
+        types = v.get("type")
+        types = types if isinstance(types, list) else [types]
+        choices += v.get("enum", []) + ([v["const"]] if "const" in v else [])
+        number |= "number" in types
+        boolean |= "boolean" in types
+    if boolean:
+        return "flag", ()
+    if choices and number:
+        return "choice-or-number", tuple(choices)
+    if choices:
+        return "choice", tuple(choices)
+    return "number", ()
+
+
+def find(name: str, where: str = "options") -> Option:
+    """The option of that name; an unknown name is an error naming the closest one."""
+    cat = catalogue()
+    if name in cat:
+        return cat[name]
+    close = difflib.get_close_matches(name, list(cat), n=1)
+    hint = f" (did you mean '{close[0]}'?)" if close else f" (options: {', '.join(sorted(cat))})"
+    raise SpecError([(where, name, f"unknown option{hint}")])
+
+
+def parse_value(option: Option, text: str, where: str) -> Any:
+    """A value given as text (the command line) as the option takes it."""
+    if option.kind == "flag":
+        low = text.strip().lower()
+        if low in ("true", "yes", "1", "on"):
+            return True
+        if low in ("false", "no", "0", "off"):
+            return False
+        raise SpecError([(where, "", f"{text!r} is not true or false")])
+    if option.kind == "choice":
+        return text
+    if option.kind == "choice-or-number" and text in option.choices:
+        return text
+    try:
+        value = float(text)
+    except ValueError:
+        choices = f" or one of {', '.join(option.choices)}" if option.choices else ""
+        raise SpecError([(where, "", f"{text!r} is not a number{choices}")]) from None
+    if not math.isfinite(value):
+        raise SpecError([(where, "", f"{text!r} is not a finite number")])
+    return value
+
+
+def overrides(options: Mapping[str, Any], origin: str = "options") -> list[Override]:
+    """Options given by name (``season="winter"``, ``charge_target_soc=0.8``) as the overrides of
+    the case fields they set; a value of None leaves the option at its default."""
+    out: list[Override] = []
+    issues = []
+    nested = {p.rsplit(".", 1)[0]: p for p in (o.path for o in catalogue().values()) if p.count(".") > 1}
+    for name, value in options.items():
+        if value is None:
+            continue
+        parent = next((n for n in nested if n.endswith(f".{name}")), None)
+        if parent is not None:  # a whole nested mapping (storage_control={...})
+            out.append((parent, dict(value) if isinstance(value, Mapping) else value, origin))
+            continue
+        try:
+            out.append((find(name, origin).path, value, origin))
+        except SpecError as e:
+            issues += e.issues
+    if issues:
+        raise SpecError(issues)
+    return out
