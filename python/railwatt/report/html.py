@@ -71,6 +71,11 @@ def write_html(path, result, plan, sections) -> None:
     facts = "".join(f"<tr><th>{_html.escape(k)}</th><td>{s[k]:.3f}</td></tr>" for k in key)
     table = sections.to_html(index=False, float_format=lambda x: f"{x:.3f}", classes="sections", border=0)
     warn = "".join(f"<li>{_html.escape(w)}</li>" for w in s["warnings"])
+    src = result.inputs.sources
+    used = [("train", f"{s['train']} ({src.get('train', '')})"), ("topology", f"{s['topology']} ({src.get('topology', '')})"),
+            ("track or profile", src.get("profile", "")), ("season", s["season"]),
+            ("trajectory mode", plan.summary["mode"] if plan is not None else "the profile as given")]
+    inputs = "".join(f"<tr><th>{_html.escape(k)}</th><td>{_html.escape(str(v))}</td></tr>" for k, v in used)
     title = _html.escape(f"railwatt: {s['train']} ({s['topology']}, {s['season']})")
     doc = f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>{title}</title>
@@ -78,8 +83,11 @@ def write_html(path, result, plan, sections) -> None:
 th,td{{padding:2px 8px;text-align:right;border-bottom:1px solid #ddd}} table.sections{{font-size:12px}}</style>
 </head><body>
 <h1>{title}</h1>
-<table class="summary">{facts}</table>
+<h2>Inputs</h2>
+<table class="inputs">{inputs}</table>
 {'<ul class="warnings">' + warn + '</ul>' if warn else ''}
+<h2>Summary</h2>
+<table class="summary">{facts}</table>
 {''.join(parts)}
 <h2>Sections</h2>
 {table}
