@@ -55,6 +55,7 @@ impl Axis {
             return (0, 0.0);
         }
         let last = n - 1;
+        #[allow(clippy::neg_cmp_op_on_partial_ord)] // NaN too
         if !(v > self.x[0]) {
             return (0, 0.0);
         }

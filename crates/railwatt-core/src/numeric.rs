@@ -8,6 +8,7 @@
 /// `|g| <= tol`, when the bracket is no wider than `width`, or after `max_iter` evaluations, and
 /// returns the last point evaluated; callers that want another (the closest, the best on one side)
 /// keep it from the evaluations they see. An error from `g` ends the search.
+#[allow(clippy::too_many_arguments)] // a search's bracket, values, tolerances and limits
 pub fn illinois<E>(
     mut a: f64,
     mut ga: f64,

@@ -174,6 +174,9 @@ fn profile_from_dict(profile: &Bound<'_, PyDict>) -> PyResult<ProfileSpec> {
     })
 }
 
+/// Per variant: its error or None; the indicators as rows of float64; the plan's running time or None.
+type BatchOut<'py> = (Vec<Option<String>>, Bound<'py, PyBytes>, Vec<Option<f64>>);
+
 /// A variant of a batch: its documents as indices into the batch's texts, the overrides its axes
 /// set as (path, JSON value, origin).
 #[derive(FromPyObject)]
@@ -206,7 +209,7 @@ fn batch<'py>(
     variants: Vec<PyVariant>,
     indicators: Vec<String>,
     threads: usize,
-) -> PyResult<(Vec<Option<String>>, Bound<'py, PyBytes>, Vec<Option<f64>>)> {
+) -> PyResult<BatchOut<'py>> {
     use railwatt_core::batch::{Batch, Variant};
     let mut bad = Vec::new();
     let variants = variants

@@ -12,6 +12,7 @@ use crate::control::TractionGroups;
 
 /// What a node of the compiled chain does.
 #[derive(Debug, Clone)]
+#[allow(clippy::large_enum_variant)] // a chain has a few nodes, each looked up in the time loop
 pub enum NodeModel {
     /// A converting block (gearbox, motor, inverter, converter, transformer, ...).
     Block(Block),

@@ -327,7 +327,8 @@ pub fn compile(train: &TrainSpec, topology: &TopologySpec, season: Season) -> Re
     let side_roots: Vec<usize> = side.iter().copied().filter(|&i| parent[i].map(|p| path.contains(&p)).unwrap_or(false)).collect();
 
     let p_cool_of = |i: usize| nodes[i].block().map(|b| b.p_cool).unwrap_or(0.0);
-    let (cooled_fixed, cooled_loop): (Vec<(usize, f64)>, Vec<(usize, f64)>) =
+    type Cooled = Vec<(usize, f64)>;
+    let (cooled_fixed, cooled_loop): (Cooled, Cooled) =
         cooled.iter().map(|&i| (i, p_cool_of(i))).partition(|(i, _)| below_fixed.contains(i));
     let rheostat_idle_w = match rheostat {
         Some((_, Some(c))) => nodes[c].block().map(|b| b.eval(0.0, 0.0)).unwrap_or(0.0),

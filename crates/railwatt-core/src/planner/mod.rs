@@ -406,12 +406,17 @@ impl Plan {
         let push = |p: &mut ProfileSpec, t: f64, v: f64, st: &Step, s: f64| {
             p.time_s.push(t);
             p.speed_mps.push(v);
-            p.position_m.as_mut().map(|x| x.push(s));
-            p.gradient_permille.as_mut().map(|x| x.push(st.gradient_permille));
-            p.curve_radius_m.as_mut().map(|x| x.push(if st.radius.is_finite() { st.radius } else { crate::profile::STRAIGHT_M }));
-            p.tunnel.as_mut().map(|x| x.push(st.tunnel));
-            p.neutral_section.as_mut().map(|x| x.push(st.neutral));
-            p.electrified.as_mut().map(|x| x.push(st.electrified));
+            let radius = if st.radius.is_finite() { st.radius } else { crate::profile::STRAIGHT_M };
+            for (col, x) in [(&mut p.position_m, s), (&mut p.gradient_permille, st.gradient_permille), (&mut p.curve_radius_m, radius)] {
+                if let Some(c) = col.as_mut() {
+                    c.push(x);
+                }
+            }
+            for (col, x) in [(&mut p.tunnel, st.tunnel), (&mut p.neutral_section, st.neutral), (&mut p.electrified, st.electrified)] {
+                if let Some(c) = col.as_mut() {
+                    c.push(x);
+                }
+            }
         };
         for st in &self.steps {
             push(&mut p, st.t, st.v0, st, st.s);
@@ -425,6 +430,7 @@ impl Plan {
     /// Samples every `dt` seconds (the manual's Table 2): time, position, speed, acceleration, mode.
     pub fn resample(&self, dt: f64) -> Vec<(f64, f64, f64, f64, Drive)> {
         let mut out = Vec::new();
+        #[allow(clippy::neg_cmp_op_on_partial_ord)] // NaN too
         if self.steps.is_empty() || !(dt > 0.0) {
             return out;
         }

@@ -149,6 +149,7 @@ impl StepCost<'_> {
     /// Energy (J) and wheel force (N) of step `k` from `v0` to `v1` over `ds` metres in `dt`
     /// seconds, with the forces as the plan and the simulation count them.
     #[inline]
+    #[allow(clippy::too_many_arguments)] // one step's state and grid
     pub fn energy(&self, veh: &Vehicle, g: &SectionGrid, k: usize, v0: f64, v1: f64, ds: f64, dt: f64) -> (f64, f64) {
         let a = (v1 * v1 - v0 * v0) / (2.0 * ds);
         let vm = 0.5 * (v0 + v1);
@@ -737,7 +738,7 @@ fn plan_group(driver: &Driver, line: &Line, cases: &[Case], total: f64, cost: St
                 let t: f64 = sols.iter().map(|s| s.run.time_s).sum();
                 let e: f64 = sols.iter().map(|s| s.energy_j).sum();
                 let sc = score(t - total, e, lambda);
-                if best.as_ref().map_or(true, |b| sc < b.0) {
+                if best.as_ref().is_none_or(|b| sc < b.0) {
                     best = Some((sc, sols));
                 }
                 if done && misled && w.is_finite() {

@@ -275,7 +275,12 @@ pub fn resolve<'a>(docs: CaseDocs<'a>, task: Task) -> Result<Case> {
         let (Some(base), true, false) = (base, sets.is_empty(), unsmoothed && !smoothing_given) else {
             let mut v = base.cloned().unwrap_or_else(|| Value::Object(Default::default()));
             for (o, rest) in sets {
-                let r = if rest.is_empty() { Ok(v = o.value.clone()) } else { set_path(&mut v, rest, o.value.clone()) };
+                let r = if rest.is_empty() {
+                    v = o.value.clone();
+                    Ok(())
+                } else {
+                    set_path(&mut v, rest, o.value.clone())
+                };
                 if let Err(m) = r {
                     issues.push(SpecIssue::new(origin(o), o.path.clone(), m));
                 }
@@ -355,7 +360,11 @@ fn origin(o: &Override) -> String {
 fn plan_through_chain(docs: CaseDocs<'_>, by_part: &BTreeMap<&str, Vec<(&Override, &str)>>) -> bool {
     let mut v = docs.plan_options.cloned().unwrap_or_else(|| Value::Object(Default::default()));
     for (o, rest) in by_part.get("plan_options").map(Vec::as_slice).unwrap_or_default() {
-        let _ = if rest.is_empty() { Ok(v = o.value.clone()) } else { set_path(&mut v, rest, o.value.clone()) };
+        if rest.is_empty() {
+            v = o.value.clone();
+        } else {
+            let _ = set_path(&mut v, rest, o.value.clone()); // a bad path is reported by the resolver
+        }
     }
     let mode = v.get("mode").cloned().and_then(|x| serde_json::from_value::<Mode>(x).ok());
     let objective = v.get("objective").cloned().and_then(|x| serde_json::from_value::<Objective>(x).ok());

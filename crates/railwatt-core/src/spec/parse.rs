@@ -19,7 +19,10 @@ pub fn from_json<T: DeserializeOwned>(doc: &str, json: &str) -> Result<T> {
 
 /// As [`from_json`], from a parsed JSON value.
 pub fn from_value<T: DeserializeOwned>(doc: &str, value: &Value) -> Result<T> {
-    T::deserialize(value).or_else(|_| Err(Error::Spec(vec![first_issue::<T>(doc, value).expect("a failed parse has an issue").0])))
+    T::deserialize(value).map_err(|e| match first_issue::<T>(doc, value) {
+        Some((issue, _)) => Error::Spec(vec![issue]),
+        None => Error::spec(doc, "", e.to_string()),
+    })
 }
 
 /// A document parsed with every structural problem found (unknown keys, wrong types, missing
@@ -163,20 +166,20 @@ fn strip_position(msg: &str) -> &str {
 /// serde's message as railwatt says it, with the path it belongs to (a missing field's own path).
 fn words(path: &str, raw: &str) -> (String, String) {
     if let Some(rest) = raw.strip_prefix("missing field `") {
-        let field = rest.split('`').next().unwrap_or_default();
-        let tail = rest.splitn(2, '`').nth(1).unwrap_or_default().trim();
+        let (field, tail) = rest.split_once('`').unwrap_or((rest, ""));
+        let tail = tail.trim();
         let extra = if tail.is_empty() { String::new() } else { format!(" {tail}") };
         return (join(path, field), format!("required field '{field}' is missing{extra}"));
     }
     if let Some(rest) = raw.strip_prefix("unknown field `") {
-        let key = rest.split('`').next().unwrap_or_default();
-        let known = backticked(rest.splitn(2, '`').nth(1).unwrap_or_default());
+        let (key, tail) = rest.split_once('`').unwrap_or((rest, ""));
+        let known = backticked(tail);
         let at = if path.ends_with(key) { path.to_string() } else { join(path, key) };
         return (at, format!("unknown key '{key}'{}", hint(key, &known)));
     }
     if let Some(rest) = raw.strip_prefix("unknown variant `") {
-        let given = rest.split('`').next().unwrap_or_default();
-        let known = backticked(rest.splitn(2, '`').nth(1).unwrap_or_default());
+        let (given, tail) = rest.split_once('`').unwrap_or((rest, ""));
+        let known = backticked(tail);
         let m = format!("'{given}' is not one of: {}{}", known.join(", "), hint(given, &known).replace(" (did", "; did").replace("?)", "?"));
         return (path.to_string(), m);
     }
@@ -246,8 +249,8 @@ fn edit_distance(a: &str, b: &str) -> usize {
     for (i, row) in d.iter_mut().enumerate() {
         row[0] = i;
     }
-    for j in 0..=b.len() {
-        d[0][j] = j;
+    for (j, cell) in d[0].iter_mut().enumerate() {
+        *cell = j;
     }
     for i in 1..=a.len() {
         for j in 1..=b.len() {

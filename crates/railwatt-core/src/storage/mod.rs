@@ -56,6 +56,7 @@ pub struct Outcome {
 }
 
 #[derive(Debug, Clone)]
+#[allow(clippy::large_enum_variant)] // one or two per train
 pub enum Storage {
     Battery(Battery),
     Dlc(Dlc),
