@@ -26,8 +26,10 @@ def main():
     full_med, full_min = timed(railwatt.simulate, 20)
     print(f"default scenario: {steps} steps")
     print(f"  read and resolve the inputs      {prep_med:8.2f} ms (median)  {prep_min:8.2f} ms (best)")
-    print(f"  simulate + DataFrame             {run_med:8.2f} ms (median)  {run_min:8.2f} ms (best)"
-          f"   = {steps / run_med * 1e3 / 1e6:.2f} M steps/s")
+    print(
+        f"  simulate + DataFrame             {run_med:8.2f} ms (median)  {run_min:8.2f} ms (best)"
+        f"   = {steps / run_med * 1e3 / 1e6:.2f} M steps/s"
+    )
     print(f"  railwatt.simulate() end to end   {full_med:8.2f} ms (median)  {full_min:8.2f} ms (best)")
 
 

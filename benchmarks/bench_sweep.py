@@ -13,13 +13,22 @@ import time
 from railwatt.sweep import run_sweep
 
 INDICATORS = ["energy_pantograph_net_kwh", "wh_per_km"]
-SIM_ONLY = {"base": {"general_inputs": {"profile": "regional_140_example"}},
-            "axes": [{"path": "train.components.transformer.p_idle_kw", "range": {"start": 1, "stop": 401, "step": 0.2}}],
-            "chunk": 200, "indicators": INDICATORS}
-SIM_ONLY_LARGE = {**SIM_ONLY, "axes": [{"path": "train.components.transformer.p_idle_kw", "range": {"start": 1, "stop": 401, "step": 0.04}}]}
-PLAN_SIM = {"base": "default",
-            "axes": [{"path": "train.vehicle.mass_t", "range": {"start": 100, "stop": 160, "step": 0.2}}],
-            "chunk": 20, "indicators": INDICATORS}
+SIM_ONLY = {
+    "base": {"general_inputs": {"profile": "regional_140_example"}},
+    "axes": [{"path": "train.components.transformer.p_idle_kw", "range": {"start": 1, "stop": 401, "step": 0.2}}],
+    "chunk": 200,
+    "indicators": INDICATORS,
+}
+SIM_ONLY_LARGE = {
+    **SIM_ONLY,
+    "axes": [{"path": "train.components.transformer.p_idle_kw", "range": {"start": 1, "stop": 401, "step": 0.04}}],
+}
+PLAN_SIM = {
+    "base": "default",
+    "axes": [{"path": "train.vehicle.mass_t", "range": {"start": 100, "stop": 160, "step": 0.2}}],
+    "chunk": 20,
+    "indicators": INDICATORS,
+}
 
 
 def measure(sweep, **kw):
@@ -48,15 +57,20 @@ def main():
             r = measure(sweep, workers=workers)
             print(f"{name:16s} Dask local, {workers} worker(s):  {r:8.1f} variants/s (cluster started for the sweep)")
             t0 = time.perf_counter()
-            cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
-                                   silence_logs=40)
+            cluster = LocalCluster(
+                n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=40
+            )
             start = time.perf_counter() - t0
             try:
                 r = measure(sweep, scheduler=cluster.scheduler_address)
-                print(f"{name:16s} Dask local, {workers} worker(s):  {r:8.1f} variants/s (cluster up: started in {start:.2f} s)")
+                print(
+                    f"{name:16s} Dask local, {workers} worker(s):  {r:8.1f} variants/s (cluster up: started in {start:.2f} s)"
+                )
                 if sweep is SIM_ONLY:
                     r = measure(SIM_ONLY_LARGE, scheduler=cluster.scheduler_address)
-                    print(f"{name:16s} Dask local, {workers} worker(s):  {r:8.1f} variants/s (then 10001 variants, workers warm)")
+                    print(
+                        f"{name:16s} Dask local, {workers} worker(s):  {r:8.1f} variants/s (then 10001 variants, workers warm)"
+                    )
             finally:
                 cluster.close()
 

@@ -21,12 +21,18 @@ Sets = Sequence["str | Override | tuple[str, Any]"]
 
 
 def _build(train: Any, topology: Any, track: Any, profile: Any, options: dict[str, Any], overrides: Sets) -> _case.Case:
-    return _case.build(train=train, topology=topology, track=track, profile=profile,
-                       overrides=[*_option_overrides(options), *_case.parse_sets(overrides)])
+    return _case.build(
+        train=train,
+        topology=topology,
+        track=track,
+        profile=profile,
+        overrides=[*_option_overrides(options), *_case.parse_sets(overrides)],
+    )
 
 
-def simulate(train: Any = None, profile: Any = None, topology: Any = None, *, overrides: Sets = (),
-             **options: Any) -> SimulationResult:
+def simulate(
+    train: Any = None, profile: Any = None, topology: Any = None, *, overrides: Sets = (), **options: Any
+) -> SimulationResult:
     """Backward energy simulation of a speed profile through a train's traction chain.
 
     ``train``: library name, path or dict (default: the embedded regional EMU on 15 kV 16.7 Hz).
@@ -41,8 +47,15 @@ def simulate(train: Any = None, profile: Any = None, topology: Any = None, *, ov
     return _case.run(_build(train, topology, None, prof, options, overrides)).simulation
 
 
-def plan(train: Any = None, track: Any = None, *, topology: Any = None, sample_s: float | None = None,
-         overrides: Sets = (), **options: Any) -> PlanResult:
+def plan(
+    train: Any = None,
+    track: Any = None,
+    *,
+    topology: Any = None,
+    sample_s: float | None = None,
+    overrides: Sets = (),
+    **options: Any,
+) -> PlanResult:
     """Plans a speed profile for ``track`` (library name, CSV/XLSX/YAML path or dict; default
     Regional 140) with ``train``. ``options``: any planner option by name (``mode``: ``all-out``,
     ``reduced-speed``, ``coasting`` (default) or ``energy-optimal``; ``objective``: ``wheel`` or
@@ -53,8 +66,9 @@ def plan(train: Any = None, track: Any = None, *, topology: Any = None, sample_s
     return _case.plan(_build(train, topology, trk, None, options, overrides), sample_s)
 
 
-def run(train: Any = None, track: Any = None, *, topology: Any = None, overrides: Sets = (),
-        **options: Any) -> RunResult:
+def run(
+    train: Any = None, track: Any = None, *, topology: Any = None, overrides: Sets = (), **options: Any
+) -> RunResult:
     """Plans ``track`` and simulates the planned trajectory through the train's traction chain.
     Without arguments: the embedded default train on Regional 140 in coasting mode. ``options``:
     those of :func:`plan` and :func:`simulate`."""

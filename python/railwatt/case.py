@@ -48,8 +48,13 @@ class Case:
         }
 
     def sources(self) -> dict[str, str]:
-        docs = {"train": self.train, "topology": self.topology, "train_topology": self.train_topology,
-                "track": self.track, "profile": self.profile}
+        docs = {
+            "train": self.train,
+            "topology": self.topology,
+            "train_topology": self.train_topology,
+            "track": self.track,
+            "profile": self.profile,
+        }
         return {k: d.source for k, d in docs.items() if d is not None}
 
     def profile_bytes(self) -> dict[str, bytes] | None:
@@ -81,8 +86,9 @@ def parse_sets(items: Sequence[str | Override | tuple[str, Any]], origin: str = 
     return out
 
 
-def build(train: Any = None, topology: Any = None, track: Any = None, profile: Any = None,
-          overrides: Sequence[Override] = ()) -> Case:
+def build(
+    train: Any = None, topology: Any = None, track: Any = None, profile: Any = None, overrides: Sequence[Override] = ()
+) -> Case:
     """Reads the documents a case names and keeps its overrides (see :func:`references`)."""
     refs, kept = references({"train": train, "topology": topology, "track": track, "profile": profile}, overrides)
     return read(refs, own_topology(kept), kept)

@@ -45,30 +45,45 @@ def _summary_text(s: dict[str, Any], sources: dict[str, str]) -> str:
         add(f"  {k:<38} {v:10.2f}")
     add("")
     if s["soc_start"] is not None:
-        add(f"  storage                in {s['energy_storage_charged_kwh']:.2f} kWh, out {s['energy_storage_discharged_kwh']:.2f} kWh,"
-            f" losses {s['storage_losses_kwh']:.2f} kWh; SoC {s['soc_start']:.3f} -> {s['soc_end']:.3f} (lowest {s['soc_min']:.3f})")
+        add(
+            f"  storage                in {s['energy_storage_charged_kwh']:.2f} kWh, out {s['energy_storage_discharged_kwh']:.2f} kWh,"
+            f" losses {s['storage_losses_kwh']:.2f} kWh; SoC {s['soc_start']:.3f} -> {s['soc_end']:.3f} (lowest {s['soc_min']:.3f})"
+        )
     if s["traction_loss_saving_kwh"] != 0.0:
-        add(f"  switch-off / load distribution saves {s['traction_loss_saving_kwh']:.2f} kWh of motor and inverter losses"
-            f" against all drives on ({s['traction_losses_all_on_kwh']:.2f} kWh)")
+        add(
+            f"  switch-off / load distribution saves {s['traction_loss_saving_kwh']:.2f} kWh of motor and inverter losses"
+            f" against all drives on ({s['traction_losses_all_on_kwh']:.2f} kWh)"
+        )
     add(f"  net consumption        {s['wh_per_km']:.1f} Wh/km, {s['wh_per_tkm']:.2f} Wh/tkm")
-    add(f"  peak power             {s['peak_pantograph_power_kw']:.0f} kW drawn, {s['peak_regenerated_power_kw']:.0f} kW fed back")
+    add(
+        f"  peak power             {s['peak_pantograph_power_kw']:.0f} kW drawn, {s['peak_regenerated_power_kw']:.0f} kW fed back"
+    )
     add(f"  adhesion utilisation   {s['max_adhesion_utilisation']:.2f} at most")
-    add(f"  balance residuals      pantograph {s['energy_balance_residual']:.1e}, vehicle {s['vehicle_balance_residual']:.1e}")
+    add(
+        f"  balance residuals      pantograph {s['energy_balance_residual']:.1e}, vehicle {s['vehicle_balance_residual']:.1e}"
+    )
     sm = s["smoothing"]
     if sm["applied"]:
-        add(f"  smoothing              {sm['window_s']:.1f} s window, speed changed by {sm['rms_change_kmh']:.2f} km/h RMS (at most {sm['max_change_kmh']:.2f})")
+        add(
+            f"  smoothing              {sm['window_s']:.1f} s window, speed changed by {sm['rms_change_kmh']:.2f} km/h RMS (at most {sm['max_change_kmh']:.2f})"
+        )
     for w in s["warnings"]:
         add(f"  warning: {w}")
     for e in s["unserved_events"][:10]:
-        add(f"    unserved {e['energy_kwh']:.3f} kWh from {e['start_s']:.0f} s to {e['end_s']:.0f} s,"
-            f" km {e['start_m'] / 1e3:.3f} to {e['end_m'] / 1e3:.3f}")
+        add(
+            f"    unserved {e['energy_kwh']:.3f} kWh from {e['start_s']:.0f} s to {e['end_s']:.0f} s,"
+            f" km {e['start_m'] / 1e3:.3f} to {e['end_m'] / 1e3:.3f}"
+        )
     return "\n".join(lines)
 
 
-
 #: the other names a flag has always had
-ALIASES = {"time_margin_percent": ["--margin"], "total_time_s": ["--total-time"],
-           "charge_max_power_kw": ["--charge-power-kw"], "auxiliary_connection": ["--aux-connection"]}
+ALIASES = {
+    "time_margin_percent": ["--margin"],
+    "total_time_s": ["--total-time"],
+    "charge_max_power_kw": ["--charge-power-kw"],
+    "auxiliary_connection": ["--aux-connection"],
+}
 #: which options each command takes: the simulation's, the planner's, or both
 PARTS = {"simulate": ("options",), "plan": ("options", "plan_options"), "run": ("options", "plan_options")}
 
@@ -92,14 +107,16 @@ def _record(ns: argparse.Namespace, opt: options.Option, value: Any, flag: str |
 
 
 class _Value(argparse.Action):
-    def __call__(self, parser: argparse.ArgumentParser, ns: argparse.Namespace, values: Any,
-                 option_string: str | None = None) -> None:
+    def __call__(
+        self, parser: argparse.ArgumentParser, ns: argparse.Namespace, values: Any, option_string: str | None = None
+    ) -> None:
         _record(ns, self.const, values, option_string)
 
 
 class _Flag(argparse.BooleanOptionalAction):
-    def __call__(self, parser: argparse.ArgumentParser, ns: argparse.Namespace, values: Any,
-                 option_string: str | None = None) -> None:
+    def __call__(
+        self, parser: argparse.ArgumentParser, ns: argparse.Namespace, values: Any, option_string: str | None = None
+    ) -> None:
         _record(ns, self.opt, not (option_string or "").startswith("--no-"), option_string)
 
 
@@ -118,11 +135,21 @@ def _option_flags(p: argparse.ArgumentParser, command: str) -> None:
             action = g.add_argument(*flags, action=_Flag, dest=dest, default=None, help=help_text)
             action.opt = opt  # type: ignore[attr-defined]
         elif opt.kind == "choice":
-            g.add_argument(*flags, action=_Value, const=opt, dest=dest, default=None, choices=opt.choices, help=help_text)
+            g.add_argument(
+                *flags, action=_Value, const=opt, dest=dest, default=None, choices=opt.choices, help=help_text
+            )
         else:
             metavar = "X" if opt.kind == "number" else "|".join(opt.choices) + "|X"
-            g.add_argument(*flags, action=_Value, const=opt, dest=dest, default=None, type=_value_type(opt),
-                           metavar=metavar, help=help_text)
+            g.add_argument(
+                *flags,
+                action=_Value,
+                const=opt,
+                dest=dest,
+                default=None,
+                type=_value_type(opt),
+                metavar=metavar,
+                help=help_text,
+            )
 
 
 def _overrides(a: argparse.Namespace) -> list[options.Override]:
@@ -145,8 +172,9 @@ def _progress(quiet: bool) -> Callable[[str], None]:
 
 def _cmd_simulate(a: argparse.Namespace) -> int:
     say = _progress(a.json)
-    case = _case.build(train=a.train, topology=a.topology, profile=a.profile or library.DEFAULT_PROFILE,
-                       overrides=_overrides(a))
+    case = _case.build(
+        train=a.train, topology=a.topology, profile=a.profile or library.DEFAULT_PROFILE, overrides=_overrides(a)
+    )
     say(f"simulating {case.train.source} on {case.profile.source if case.profile else ''}")
     res = _case.run(case).simulation
     if a.out:
@@ -158,16 +186,21 @@ def _cmd_simulate(a: argparse.Namespace) -> int:
 
 def _plan_text(s: dict[str, Any]) -> str:
     mode = s["mode"] + (f", {s['objective']} objective" if s.get("objective") else "")
-    lines = [f"railwatt plan of {s['track']} in {mode} mode: {s['distance_km']:.2f} km in {s['duration_s']:.0f} s, "
-             f"{s['energy_wheel_traction_kwh']:.1f} kWh traction at the wheel", "",
-             f"  {'section':<28} {'km':>7} {'scheduled s':>12} {'achieved s':>11} {'all-out s':>10} {'wheel kWh':>10}  mode"]
+    lines = [
+        f"railwatt plan of {s['track']} in {mode} mode: {s['distance_km']:.2f} km in {s['duration_s']:.0f} s, "
+        f"{s['energy_wheel_traction_kwh']:.1f} kWh traction at the wheel",
+        "",
+        f"  {'section':<28} {'km':>7} {'scheduled s':>12} {'achieved s':>11} {'all-out s':>10} {'wheel kWh':>10}  mode",
+    ]
     for x in s["sections"]:
         sec = f"{x['from']} -> {x['to']}"
         note = f"  (short by {x['shortfall_s']:.1f} s)" if x["shortfall_s"] > 0.5 else ""
         if x.get("time_price_kw") is not None:
             note += f"  (time price {x['time_price_kw']:.0f} kW)"
-        lines.append(f"  {sec:<28} {x['distance_km']:7.2f} {x['scheduled_s']:12.1f} {x['achieved_s']:11.1f} "
-                     f"{x['all_out_s']:10.1f} {x['energy_wheel_traction_kwh']:10.2f}  {x['mode']}{note}")
+        lines.append(
+            f"  {sec:<28} {x['distance_km']:7.2f} {x['scheduled_s']:12.1f} {x['achieved_s']:11.1f} "
+            f"{x['all_out_s']:10.1f} {x['energy_wheel_traction_kwh']:10.2f}  {x['mode']}{note}"
+        )
     return "\n".join(lines)
 
 
@@ -192,13 +225,21 @@ def _cmd_run(a: argparse.Namespace) -> int:
     say = _progress(a.json)
     scen = load_scenario(a.scenario)
     case = scen.case(train=a.train, topology=a.topology, track=a.track, profile=a.profile, overrides=_overrides(a))
-    what = f"planning {case.track.source} and simulating" if case.track else f"simulating {case.profile.source if case.profile else ''}"
+    what = (
+        f"planning {case.track.source} and simulating"
+        if case.track
+        else f"simulating {case.profile.source if case.profile else ''}"
+    )
     say(f"scenario {scen.source}: {what}")
     res = _case.run(case)
     plan, sim = res.plan, res.simulation
     say(f"simulated {sim.summary['steps']} steps")
     if a.out:
-        formats = [f.strip() for f in a.format.split(",")] if a.format else (scen.output["formats"] or ["xlsx", "html", "csv", "json"])
+        formats = (
+            [f.strip() for f in a.format.split(",")]
+            if a.format
+            else (scen.output["formats"] or ["xlsx", "html", "csv", "json"])
+        )
         files = write_outputs(a.out, formats, sim, plan, scen, progress=say)
         say(f"wrote {len(files)} files to {a.out}")
     if a.json:
@@ -252,8 +293,16 @@ def _cmd_sweep(a: argparse.Namespace) -> int:
     names, combos = expand(doc, src)
     out = a.out or f"{Path(a.sweep).stem}_results"
     print(f"sweep {src}: {len(combos)} variants over {', '.join(names)} -> {out}", file=sys.stderr)
-    table = run_sweep(doc, out, workers=a.workers, scheduler=a.scheduler, in_process=a.in_process,
-                      resume=a.resume, chunk=a.chunk, progress=say)
+    table = run_sweep(
+        doc,
+        out,
+        workers=a.workers,
+        scheduler=a.scheduler,
+        in_process=a.in_process,
+        resume=a.resume,
+        chunk=a.chunk,
+        progress=say,
+    )
     print(file=sys.stderr)
     files = plot_sweep(table, names, out)
     errors = int((table["status"] != "ok").sum())
@@ -279,15 +328,26 @@ def _documents(p: argparse.ArgumentParser, *, profile: bool, track: bool, run: b
     p.add_argument("--train", help=f"{verb} train: a library name or a train file (default: {library.DEFAULT_TRAIN})")
     p.add_argument("--topology", help=f"{verb} topology: T01, T02, T03 or a topology file (default: the train's own)")
     if track:
-        p.add_argument("--track", required=not run and not profile,
-                       help=f"{verb} track: a library name or a CSV/XLSX/YAML track file")
+        p.add_argument(
+            "--track",
+            required=not run and not profile,
+            help=f"{verb} track: a library name or a CSV/XLSX/YAML track file",
+        )
     if profile:
-        p.add_argument("--profile", help=f"{verb} speed profile: a library name or a CSV/XLSX file"
-                       + ("" if run else f" (default: {library.DEFAULT_PROFILE})"))
-    p.add_argument("--set", action="append", default=[], metavar="PATH=VALUE",
-                   help="change a field of any document: train.vehicle.mass_t=140, general_inputs.season=winter, "
-                        "plan_options.time_margin_percent=8, track.rows[3].speed_limit_kmh=80 (a path without a "
-                        "document is the train's; repeatable)")
+        p.add_argument(
+            "--profile",
+            help=f"{verb} speed profile: a library name or a CSV/XLSX file"
+            + ("" if run else f" (default: {library.DEFAULT_PROFILE})"),
+        )
+    p.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="PATH=VALUE",
+        help="change a field of any document: train.vehicle.mass_t=140, general_inputs.season=winter, "
+        "plan_options.time_margin_percent=8, track.rows[3].speed_limit_kmh=80 (a path without a "
+        "document is the train's; repeatable)",
+    )
     p.add_argument("--json", action="store_true", help="print the summary as one JSON object")
 
 
@@ -311,8 +371,10 @@ def build_parser() -> argparse.ArgumentParser:
     rn.add_argument("scenario", nargs="?", help="scenario file or library name (default: the embedded default)")
     _documents(rn, profile=True, track=True, run=True)
     rn.add_argument("--out", help="write the outputs into this folder")
-    rn.add_argument("--format", help="comma-separated: xlsx,html,csv,parquet,json,png (default: the scenario's, "
-                                     "else xlsx,html,csv,json)")
+    rn.add_argument(
+        "--format",
+        help="comma-separated: xlsx,html,csv,parquet,json,png (default: the scenario's, else xlsx,html,csv,json)",
+    )
     _option_flags(rn, "run")
     rn.set_defaults(func=_cmd_run)
     lib = sub.add_parser("library", help="the embedded library (and installed ones): list, show, export")
@@ -331,7 +393,9 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--scheduler", help="an existing Dask cluster, tcp://HOST:PORT")
     sw.add_argument("--in-process", action="store_true", help="run in this process on --workers threads, without Dask")
     sw.add_argument("--out", help="results folder (default: SWEEP_results)")
-    sw.add_argument("--resume", action="store_true", help="go on with a sweep that stopped: skip the chunks already written")
+    sw.add_argument(
+        "--resume", action="store_true", help="go on with a sweep that stopped: skip the chunks already written"
+    )
     sw.add_argument("--chunk", type=int, help="variants per task (default 32)")
     sw.set_defaults(func=_cmd_sweep)
     va = sub.add_parser("validate", help="check a train, topology, track, profile or scenario and list every problem")

@@ -73,8 +73,9 @@ def table(names: list[str], data: bytes, drive_col: str | None = None) -> pd.Dat
     return df
 
 
-def plan_result(steps: CoreTable, summary_json: str, samples: CoreTable | None = None,
-                warnings: list[str] | None = None) -> PlanResult:
+def plan_result(
+    steps: CoreTable, summary_json: str, samples: CoreTable | None = None, warnings: list[str] | None = None
+) -> PlanResult:
     """A plan from the core's steps, summary and samples."""
     summary = json.loads(summary_json)
     summary["warnings"] = list(warnings or [])

@@ -35,8 +35,14 @@ class Scenario:
     output: dict[str, Any] = field(default_factory=dict)
     document: dict[str, Any] = field(default_factory=dict)
 
-    def case(self, train: Any = None, topology: Any = None, track: Any = None, profile: Any = None,
-             overrides: Sequence[Override] = ()) -> _case.Case:
+    def case(
+        self,
+        train: Any = None,
+        topology: Any = None,
+        track: Any = None,
+        profile: Any = None,
+        overrides: Sequence[Override] = (),
+    ) -> _case.Case:
         """The scenario's case, with the documents and changes a command gives on top of it (a
         track given replaces the scenario's profile, and a profile its track)."""
         refs = dict(self.references)
@@ -74,7 +80,9 @@ def load_scenario(path: str | Path | Mapping[str, Any] | None = None) -> Scenari
     g = sections["general_inputs"]
     refs = {k: g.get(k) for k in _case.REFERENCES}
     if refs["track"] is not None and refs["profile"] is not None:
-        issues.append((src, "general_inputs.profile", "give a track (to plan) or a profile (to simulate as given), not both"))
+        issues.append(
+            (src, "general_inputs.profile", "give a track (to plan) or a profile (to simulate as given), not both")
+        )
     overrides: list[Override] = []
     for key, value in g.items():
         if key in _case.REFERENCES:
@@ -83,8 +91,9 @@ def load_scenario(path: str | Path | Mapping[str, Any] | None = None) -> Scenari
             overrides += [(f"general_inputs.plan_options.{k}", v, src) for k, v in value.items()]
         elif value is not None:
             overrides.append((f"general_inputs.{key}", value, src))
-    overrides += [(f"topology_specification.{k}", v, src) for k, v in sections["topology_specification"].items()
-                  if v is not None]
+    overrides += [
+        (f"topology_specification.{k}", v, src) for k, v in sections["topology_specification"].items() if v is not None
+    ]
     out = sections["output_specification"]
     for k in out:
         if k not in OUTPUT_FIELDS:

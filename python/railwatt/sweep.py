@@ -47,10 +47,23 @@ from .options import Override
 from .scenario import Scenario, load_scenario
 
 DEFAULT_INDICATORS = [
-    "energy_pantograph_net_kwh", "energy_pantograph_consumed_kwh", "energy_pantograph_regenerated_kwh",
-    "energy_wheel_traction_kwh", "energy_rheostat_kwh", "energy_auxiliary_kwh", "losses_total_kwh",
-    "energy_unserved_kwh", "energy_storage_charged_kwh", "energy_storage_discharged_kwh", "soc_end", "wh_per_km",
-    "wh_per_tkm", "duration_s", "distance_km", "peak_pantograph_power_kw", "energy_balance_residual",
+    "energy_pantograph_net_kwh",
+    "energy_pantograph_consumed_kwh",
+    "energy_pantograph_regenerated_kwh",
+    "energy_wheel_traction_kwh",
+    "energy_rheostat_kwh",
+    "energy_auxiliary_kwh",
+    "losses_total_kwh",
+    "energy_unserved_kwh",
+    "energy_storage_charged_kwh",
+    "energy_storage_discharged_kwh",
+    "soc_end",
+    "wh_per_km",
+    "wh_per_tkm",
+    "duration_s",
+    "distance_km",
+    "peak_pantograph_power_kw",
+    "energy_balance_residual",
 ]
 
 
@@ -160,7 +173,9 @@ def _documents(refs: dict[str, Any], own: Any) -> dict[str, tuple[str, str] | No
     return hit
 
 
-def variant(base: Scenario, base_overrides: list[Override], names: list[str], combo: tuple, where: str) -> dict[str, Any]:
+def variant(
+    base: Scenario, base_overrides: list[Override], names: list[str], combo: tuple, where: str
+) -> dict[str, Any]:
     """One variant as the core's batch takes it: its documents (texts with their sources, a
     profile key) and its overrides (the base scenario's, then its axes', values as JSON text)."""
     axes = [(path, value, f"{where}: axes[{i}]") for i, (path, value) in enumerate(zip(names, combo))]
@@ -216,10 +231,18 @@ def describe_chunk(sweep: dict, src: str, ids: list[int]) -> tuple[tuple, dict[i
             failed[vid] = str(e)
             continue
         d = v["docs"]
-        variants.append({"train": text(d["train"]), "topology": text(d["topology"]),
-                         "train_topology": text(d["train_topology"]), "track": text(d["track"]),
-                         "profile": profile(d["profile"]), "options": None, "plan_options": None,
-                         "overrides": v["overrides"]})
+        variants.append(
+            {
+                "train": text(d["train"]),
+                "topology": text(d["topology"]),
+                "train_topology": text(d["train_topology"]),
+                "track": text(d["track"]),
+                "profile": profile(d["profile"]),
+                "options": None,
+                "plan_options": None,
+                "overrides": v["overrides"],
+            }
+        )
     return (texts, sources, profiles, variants), failed
 
 
@@ -267,8 +290,17 @@ def _plain(v):
     return v if isinstance(v, (int, float, str, bool)) or v is None else json.dumps(v)
 
 
-def run_sweep(sweep, out_dir, workers: int = 2, scheduler: str | None = None, in_process: bool = False,
-              resume: bool = False, chunk: int | None = None, progress=None, on_chunk=None):
+def run_sweep(
+    sweep,
+    out_dir,
+    workers: int = 2,
+    scheduler: str | None = None,
+    in_process: bool = False,
+    resume: bool = False,
+    chunk: int | None = None,
+    progress=None,
+    on_chunk=None,
+):
     """Runs a sweep into ``out_dir`` and returns the results table (a row per variant, in order).
 
     ``in_process``: in this process, `workers` threads; else on Dask: the cluster at ``scheduler``, or
@@ -319,7 +351,10 @@ def run_sweep(sweep, out_dir, workers: int = 2, scheduler: str | None = None, in
             try:
                 for c in todo:
                     batch, failed = describe_chunk(doc, src, chunks[c])
-                    done, pending = pending, (c, failed, ex.submit(_core.batch, *batch, list(indicators), max(1, workers)))
+                    done, pending = (
+                        pending,
+                        (c, failed, ex.submit(_core.batch, *batch, list(indicators), max(1, workers))),
+                    )
                     if done:
                         finish(*done)
                 done, pending = pending, None
@@ -335,8 +370,9 @@ def run_sweep(sweep, out_dir, workers: int = 2, scheduler: str | None = None, in
         if scheduler:
             client = Client(scheduler)
         else:
-            cluster = LocalCluster(n_workers=max(1, workers), threads_per_worker=1, processes=True,
-                                   dashboard_address=None, silence_logs=40)
+            cluster = LocalCluster(
+                n_workers=max(1, workers), threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=40
+            )
             client = Client(cluster)
         try:
             futures = {}

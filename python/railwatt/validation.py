@@ -28,8 +28,13 @@ def _kind_of(path: Path, doc: dict[str, Any]) -> str:
         if head is not None and "distance_km" in head.columns:
             return "track"
         return "scenario"
-    for key, kind in (("vehicle", "train"), ("blocks", "topology"), ("rows", "track"), ("general_inputs", "scenario"),
-                      ("time_s", "profile")):
+    for key, kind in (
+        ("vehicle", "train"),
+        ("blocks", "topology"),
+        ("rows", "track"),
+        ("general_inputs", "scenario"),
+        ("time_s", "profile"),
+    ):
         if key in doc:
             return kind
     return "unknown"
@@ -67,7 +72,13 @@ def validate_path(path: str | Path) -> tuple[list[Issue], str]:
             return _issues("profile", {k: [float(x) for x in v] for k, v in prof.items()}, src), kind
         if kind == "scenario":
             return _case.validate(load_scenario(p).case()), kind
-        return [(src, "", "not a train, topology, track, profile or scenario "
-                 "(no vehicle, blocks, rows, general_inputs or time_s)")], kind
+        return [
+            (
+                src,
+                "",
+                "not a train, topology, track, profile or scenario "
+                "(no vehicle, blocks, rows, general_inputs or time_s)",
+            )
+        ], kind
     except SpecError as e:
         return e.issues, "file"

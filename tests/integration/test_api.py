@@ -12,8 +12,19 @@ def test_default_run_returns_dataframe_and_summary(default_result):
     r = default_result
     assert isinstance(r.timeseries, pd.DataFrame)
     assert len(r.timeseries) == r.summary["steps"] > 4000
-    for col in ("time_s", "speed_kmh", "force_wheel_kn", "pantograph_kw", "transformer_loss_kw", "dc_link_in_kw",
-                "rheostat_kw", "force_friction_kn", "adhesion_utilisation", "auxiliary_kw", "cooling_kw"):
+    for col in (
+        "time_s",
+        "speed_kmh",
+        "force_wheel_kn",
+        "pantograph_kw",
+        "transformer_loss_kw",
+        "dc_link_in_kw",
+        "rheostat_kw",
+        "force_friction_kn",
+        "adhesion_utilisation",
+        "auxiliary_kw",
+        "cooling_kw",
+    ):
         assert col in r.timeseries.columns, col
     assert_balanced(r.summary)
     assert abs(r.summary["distance_km"] - 70.0) < 0.05

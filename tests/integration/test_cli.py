@@ -9,16 +9,27 @@ from pathlib import Path
 import pytest
 
 REQUIRED = [
-    "distance_km", "duration_s", "energy_pantograph_consumed_kwh", "energy_pantograph_regenerated_kwh",
-    "energy_pantograph_net_kwh", "energy_wheel_traction_kwh", "energy_wheel_braking_kwh",
-    "energy_friction_brake_kwh", "energy_rheostat_kwh", "energy_auxiliary_kwh", "losses_kwh", "wh_per_km",
-    "energy_balance_residual", "vehicle_balance_residual",
+    "distance_km",
+    "duration_s",
+    "energy_pantograph_consumed_kwh",
+    "energy_pantograph_regenerated_kwh",
+    "energy_pantograph_net_kwh",
+    "energy_wheel_traction_kwh",
+    "energy_wheel_braking_kwh",
+    "energy_friction_brake_kwh",
+    "energy_rheostat_kwh",
+    "energy_auxiliary_kwh",
+    "losses_kwh",
+    "wh_per_km",
+    "energy_balance_residual",
+    "vehicle_balance_residual",
 ]
 
 
 def railwatt(*args, cwd=None):
-    return subprocess.run([sys.executable, "-m", "railwatt", *args], capture_output=True, text=True, cwd=cwd,
-                          timeout=120)
+    return subprocess.run(
+        [sys.executable, "-m", "railwatt", *args], capture_output=True, text=True, cwd=cwd, timeout=120
+    )
 
 
 def test_simulate_json_has_the_documented_keys():
@@ -32,7 +43,8 @@ def test_simulate_json_has_the_documented_keys():
         if k.startswith("energy_") and k.endswith("_kwh") and k != "energy_pantograph_net_kwh":
             assert v >= 0, k
     assert s["energy_pantograph_net_kwh"] == pytest.approx(
-        s["energy_pantograph_consumed_kwh"] - s["energy_pantograph_regenerated_kwh"])
+        s["energy_pantograph_consumed_kwh"] - s["energy_pantograph_regenerated_kwh"]
+    )
     assert s["energy_balance_residual"] <= 1e-9 and s["vehicle_balance_residual"] <= 1e-9
 
 
@@ -44,9 +56,21 @@ def test_simulate_prints_a_readable_summary():
 
 def test_options_topology_season_train_profile(tmp_path):
     prof = tmp_path / "p.csv"
-    prof.write_text("time_s,speed_kmh,gradient_permille,tunnel,neutral_section\n0,0,0,0,0\n10,36,5,1,1\n20,36,5,1,0\n30,0,0,0,0\n")
-    r = railwatt("simulate", "--topology", "T02", "--season", "winter", "--train", "regional_emu_15kv",
-                 "--profile", str(prof), "--json")
+    prof.write_text(
+        "time_s,speed_kmh,gradient_permille,tunnel,neutral_section\n0,0,0,0,0\n10,36,5,1,1\n20,36,5,1,0\n30,0,0,0,0\n"
+    )
+    r = railwatt(
+        "simulate",
+        "--topology",
+        "T02",
+        "--season",
+        "winter",
+        "--train",
+        "regional_emu_15kv",
+        "--profile",
+        str(prof),
+        "--json",
+    )
     assert r.returncode == 0, r.stderr
     s = json.loads(r.stdout)
     assert s["topology"] == "T02" and s["season"] == "winter" and s["steps"] == 3
@@ -77,12 +101,19 @@ def _bad_train(tmp_path, mutate):
 BAD_TRAINS = {
     "missing field": (lambda t: t["vehicle"].pop("mass_t"), "vehicle.mass_t: required field 'mass_t' is missing"),
     "wrong type": (lambda t: t["vehicle"].__setitem__("mass_t", "heavy"), "vehicle.mass_t"),
-    "efficiency above 1": (lambda t: t["components"]["motor"]["efficiency"]["values"][3].__setitem__(2, 1.7),
-                           "components.motor.efficiency.values[3][2]: efficiency 1.7 is outside (0, 1]"),
-    "axis not increasing": (lambda t: t["components"]["transformer"]["efficiency"]["power_pu"].__setitem__(3, 0.0),
-                            "components.transformer.efficiency.power_pu[3]"),
+    "efficiency above 1": (
+        lambda t: t["components"]["motor"]["efficiency"]["values"][3].__setitem__(2, 1.7),
+        "components.motor.efficiency.values[3][2]: efficiency 1.7 is outside (0, 1]",
+    ),
+    "axis not increasing": (
+        lambda t: t["components"]["transformer"]["efficiency"]["power_pu"].__setitem__(3, 0.0),
+        "components.transformer.efficiency.power_pu[3]",
+    ),
     "negative mass": (lambda t: t["vehicle"].__setitem__("mass_t", -3.0), "vehicle.mass_t: -3 must be greater than 0"),
-    "NaN": (lambda t: t["vehicle"].__setitem__("length_m", float("nan")), "vehicle.length_m: nan is not a finite number"),
+    "NaN": (
+        lambda t: t["vehicle"].__setitem__("length_m", float("nan")),
+        "vehicle.length_m: nan is not a finite number",
+    ),
     "unknown kind": (lambda t: t["components"]["motor"].__setitem__("kind", "steam"), "components.motor.kind"),
     "unknown supply": (lambda t: t["infrastructure"].__setitem__("supply", "ac_11kv"), "infrastructure.supply"),
 }
@@ -107,7 +138,10 @@ def _write(tmp_path, name, text):
 
 
 def test_invalid_topology_and_profile(tmp_path):
-    cyc = _write(tmp_path, "cyc.yaml", """name: bad
+    cyc = _write(
+        tmp_path,
+        "cyc.yaml",
+        """name: bad
 blocks:
   - {id: gearbox, kind: gearbox, feeds: motor}
   - {id: motor, kind: motor, feeds: motor_inverter}
@@ -115,7 +149,8 @@ blocks:
   - {id: dc_link, kind: dc_link, feeds: transformer}
   - {id: transformer, kind: transformer, feeds: dc_link}
   - {id: pantograph, kind: pantograph}
-""")
+""",
+    )
     r = railwatt("simulate", "--topology", cyc)
     assert r.returncode == 2 and "cycle" in r.stderr and cyc in r.stderr, r.stderr
     back = _write(tmp_path, "back.csv", "time_s,speed_kmh\n0,0\n5,10\n3,20\n")

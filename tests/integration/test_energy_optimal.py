@@ -9,8 +9,24 @@ from railwatt.sweep import run_sweep
 
 
 def test_plan_command_energy_optimal_json():
-    out = subprocess.run([sys.executable, "-m", "railwatt", "plan", "--track", "tram_line", "--train", "tram_dlc_750v",
-                          "--mode", "energy-optimal", "--json"], capture_output=True, text=True, check=True)
+    out = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "railwatt",
+            "plan",
+            "--track",
+            "tram_line",
+            "--train",
+            "tram_dlc_750v",
+            "--mode",
+            "energy-optimal",
+            "--json",
+        ],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     s = json.loads(out.stdout)
     assert s["mode"] == "energy-optimal" and s["objective"] == "wheel"
     for sec in s["sections"]:
@@ -20,8 +36,11 @@ def test_plan_command_energy_optimal_json():
 
 
 def test_plan_command_refuses_optimal_options_in_other_modes():
-    out = subprocess.run([sys.executable, "-m", "railwatt", "plan", "--track", "tram_line", "--margin", "5"],
-                         capture_output=True, text=True)
+    out = subprocess.run(
+        [sys.executable, "-m", "railwatt", "plan", "--track", "tram_line", "--margin", "5"],
+        capture_output=True,
+        text=True,
+    )
     assert out.returncode != 0 and "--margin" in out.stderr
 
 
@@ -45,7 +64,9 @@ def test_total_time_through_the_api():
 
 def test_scenario_and_sweep_in_energy_optimal_mode(tmp_path):
     sweep = {
-        "base": {"general_inputs": {"train": "tram_dlc_750v", "track": "tram_line", "trajectory_mode": "energy-optimal"}},
+        "base": {
+            "general_inputs": {"train": "tram_dlc_750v", "track": "tram_line", "trajectory_mode": "energy-optimal"}
+        },
         "axes": [{"path": "plan_options.objective", "values": ["wheel", "pantograph"]}],
     }
     t = run_sweep(sweep, tmp_path / "s", workers=1, in_process=True)

@@ -21,12 +21,28 @@ TRAIN, TRACK = "battery_emu_15kv", "stgallen_wil"
 # a value other than the default for every option; the options that act only in energy-optimal
 # mode get that mode with them
 VALUES: dict[str, Any] = {
-    "season": "winter", "smoothing": 3.0, "partial_switch_off": True, "load_distribution": True, "storage": "none",
-    "a_split": 0.5, "t_split": 0.5, "priority": "battery", "charge_target_soc": 0.8, "charge_max_power_kw": 100.0,
-    "auxiliary_connection": "transformer", "mode": "all-out", "max_step_m": 10.0, "tolerance_s": 0.1,
-    "max_acceleration_mps2": 0.8, "max_deceleration_mps2": 0.7, "remotor_fraction": 0.4,
-    "max_power_unelectrified_kw": 500.0, "objective": "pantograph", "total_time_s": 2400.0,
-    "time_margin_percent": 8.0, "speed_step_mps": 0.1,
+    "season": "winter",
+    "smoothing": 3.0,
+    "partial_switch_off": True,
+    "load_distribution": True,
+    "storage": "none",
+    "a_split": 0.5,
+    "t_split": 0.5,
+    "priority": "battery",
+    "charge_target_soc": 0.8,
+    "charge_max_power_kw": 100.0,
+    "auxiliary_connection": "transformer",
+    "mode": "all-out",
+    "max_step_m": 10.0,
+    "tolerance_s": 0.1,
+    "max_acceleration_mps2": 0.8,
+    "max_deceleration_mps2": 0.7,
+    "remotor_fraction": 0.4,
+    "max_power_unelectrified_kw": 500.0,
+    "objective": "pantograph",
+    "total_time_s": 2400.0,
+    "time_margin_percent": 8.0,
+    "speed_step_mps": 0.1,
 }
 OPTIMAL_ONLY = {"objective", "total_time_s", "time_margin_percent", "speed_step_mps"}
 COMMANDS = {"simulate": ("options",), "plan": ("options", "plan_options"), "run": ("options", "plan_options")}
@@ -59,7 +75,10 @@ def test_every_option_gives_the_same_result_from_the_command_line_and_the_api(ca
         if command == "simulate":
             got, want = _cli_json(capsys, argv), railwatt.simulate(train=TRAIN, **kwargs).summary
         elif command == "plan":
-            got, want = _cli_json(capsys, argv + ["--track", TRACK]), railwatt.plan(train=TRAIN, track=TRACK, **kwargs).summary
+            got, want = (
+                _cli_json(capsys, argv + ["--track", TRACK]),
+                railwatt.plan(train=TRAIN, track=TRACK, **kwargs).summary,
+            )
         else:
             got = _cli_json(capsys, argv + ["--track", TRACK])
             r = railwatt.run(train=TRAIN, track=TRACK, **kwargs)
@@ -68,9 +87,16 @@ def test_every_option_gives_the_same_result_from_the_command_line_and_the_api(ca
 
 
 def test_set_reaches_every_document_and_the_scenario_sections(capsys):
-    sets = ["train.vehicle.mass_t=140", "general_inputs.season=winter", "topology_specification.storage=none",
-            "track.rows[3].speed_limit_kmh=80", "plan_options.mode=all-out"]
-    got = _cli_json(capsys, ["run", "--train", TRAIN, "--track", TRACK, "--json", *sum((["--set", s] for s in sets), [])])
+    sets = [
+        "train.vehicle.mass_t=140",
+        "general_inputs.season=winter",
+        "topology_specification.storage=none",
+        "track.rows[3].speed_limit_kmh=80",
+        "plan_options.mode=all-out",
+    ]
+    got = _cli_json(
+        capsys, ["run", "--train", TRAIN, "--track", TRACK, "--json", *sum((["--set", s] for s in sets), [])]
+    )
     r = railwatt.run(train=TRAIN, track=TRACK, overrides=sets)
     assert got == {**r.simulation.summary, "plan": r.plan.summary}
     assert got["season"] == "winter" and got["soc_start"] is None and got["plan"]["mode"] == "all-out"
@@ -81,8 +107,12 @@ def test_set_reaches_every_document_and_the_scenario_sections(capsys):
 def test_every_library_train_runs_with_its_own_topology():
     nets = {}
     for name, path in library.items("trains").items():
-        r = subprocess.run([sys.executable, "-m", "railwatt", "run", "--train", name, "--json"], capture_output=True,
-                           text=True, timeout=300)
+        r = subprocess.run(
+            [sys.executable, "-m", "railwatt", "run", "--train", name, "--json"],
+            capture_output=True,
+            text=True,
+            timeout=300,
+        )
         assert r.returncode == 0, (name, r.stderr)
         s = json.loads(r.stdout)
         assert s["topology"] == yaml.safe_load(path.read_text())["topology"], name
@@ -93,21 +123,41 @@ def test_every_library_train_runs_with_its_own_topology():
 
 def test_a_sweep_over_the_library_trains_runs_each_with_its_own_topology(tmp_path):
     trains = library.names("trains")
-    sweep = {"base": "default", "axes": [{"path": "general_inputs.train", "values": trains}],
-             "indicators": ["energy_pantograph_net_kwh", "duration_s"]}
+    sweep = {
+        "base": "default",
+        "axes": [{"path": "general_inputs.train", "values": trains}],
+        "indicators": ["energy_pantograph_net_kwh", "duration_s"],
+    }
     t = run_sweep(sweep, tmp_path / "o", workers=2, in_process=True)
     assert (t["status"] == "ok").all(), t["error"].tolist()
     assert t["energy_pantograph_net_kwh"].nunique() == len(trains)
     for name in trains:  # each row is the run with the train's own topology, to the bit
         row = t[t["general_inputs.train"] == name].iloc[0]
-        assert row["energy_pantograph_net_kwh"] == railwatt.run(train=name).simulation.summary["energy_pantograph_net_kwh"]
+        assert (
+            row["energy_pantograph_net_kwh"] == railwatt.run(train=name).simulation.summary["energy_pantograph_net_kwh"]
+        )
 
 
 def test_a_scenario_topology_replacing_the_trains_own_is_said(tmp_path):
     scen = tmp_path / "scenario.yaml"
     scen.write_text("general_inputs: {train: regional_emu_15kv_etransformer, topology: T01, track: regional_140}\n")
-    r = subprocess.run([sys.executable, "-m", "railwatt", "run", str(scen), "--json", "--out", str(tmp_path / "o"),
-                        "--format", "html"], capture_output=True, text=True, timeout=300)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "railwatt",
+            "run",
+            str(scen),
+            "--json",
+            "--out",
+            str(tmp_path / "o"),
+            "--format",
+            "html",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert r.returncode == 0, r.stderr
     s = json.loads(r.stdout)
     warning = f"topology T01 from {library.resolve('topologies', 'T01')} replaces the train's own T02"
@@ -115,12 +165,30 @@ def test_a_scenario_topology_replacing_the_trains_own_is_said(tmp_path):
     page = (tmp_path / "o" / "report.html").read_text()
     assert html.escape(warning) in page and '<table class="inputs">' in page
     # named on the command line instead: the same
-    r = subprocess.run([sys.executable, "-m", "railwatt", "run", "--train", "regional_emu_15kv_etransformer",
-                        "--topology", "T01", "--json"], capture_output=True, text=True, timeout=300)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "railwatt",
+            "run",
+            "--train",
+            "regional_emu_15kv_etransformer",
+            "--topology",
+            "T01",
+            "--json",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert r.returncode == 0 and warning in json.loads(r.stdout)["warnings"], r.stderr
     # a topology that does not fit the supply names the train and the topology
-    r = subprocess.run([sys.executable, "-m", "railwatt", "run", "--train", "metro_750v", "--topology", "T01"],
-                       capture_output=True, text=True, timeout=300)
+    r = subprocess.run(
+        [sys.executable, "-m", "railwatt", "run", "--train", "metro_750v", "--topology", "T01"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert r.returncode == 2 and "T01.yaml" in r.stderr and "DC" in r.stderr, r.stderr
 
 
@@ -132,8 +200,9 @@ def test_validate_names_five_problems_of_five_kinds_at_once(tmp_path):
     t["vehicle"]["adhesion"]["traction_mu"] = 3.0  # out of range
     f = tmp_path / "train.yaml"
     f.write_text(yaml.safe_dump(t))
-    r = subprocess.run([sys.executable, "-m", "railwatt", "validate", str(f)], capture_output=True, text=True,
-                       timeout=60)
+    r = subprocess.run(
+        [sys.executable, "-m", "railwatt", "validate", str(f)], capture_output=True, text=True, timeout=60
+    )
     assert r.returncode == 2, r.stderr
     lines = r.stdout.splitlines()
     assert lines == [

@@ -13,7 +13,9 @@ from railwatt.io.workbooks import read_efficiency_map, read_scenario_workbook
 
 
 def cli(*args, cwd=None):
-    return subprocess.run([sys.executable, "-m", "railwatt", *args], capture_output=True, text=True, timeout=120, cwd=cwd)
+    return subprocess.run(
+        [sys.executable, "-m", "railwatt", *args], capture_output=True, text=True, timeout=120, cwd=cwd
+    )
 
 
 def test_export_change_run_round_trip(tmp_path):
@@ -103,8 +105,15 @@ def test_scenario_workbook_imports_and_errors_name_the_sheet(tmp_path):
     wb = openpyxl.Workbook()
     ws = wb.active
     ws.title = "General_Inputs"
-    for row in (("field", "value"), ("train", "regional_emu_15kv"), ("topology", "T02"), ("track", "regional_140"),
-                ("trajectory_mode", "reduced-speed"), ("season", "summer"), ("partial_switch_off", "ON")):
+    for row in (
+        ("field", "value"),
+        ("train", "regional_emu_15kv"),
+        ("topology", "T02"),
+        ("track", "regional_140"),
+        ("trajectory_mode", "reduced-speed"),
+        ("season", "summer"),
+        ("partial_switch_off", "ON"),
+    ):
         ws.append(row)
     ts = wb.create_sheet("Topology_Specification")
     ts.append(("storage", "none"))
@@ -140,7 +149,9 @@ def test_plugin_libraries_are_found_by_name(tmp_path, monkeypatch):
         def load(self):
             return lambda: str(tmp_path)
 
-    monkeypatch.setattr("importlib.metadata.entry_points", lambda group: [EP()] if group == library.ENTRY_POINT_GROUP else [])
+    monkeypatch.setattr(
+        "importlib.metadata.entry_points", lambda group: [EP()] if group == library.ENTRY_POINT_GROUP else []
+    )
     library._plugin_roots.cache_clear()
     assert "plugin_train" in library.names("trains")
     assert railwatt.load_train("plugin_train")["name"] == "plugin_train"

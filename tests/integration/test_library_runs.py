@@ -21,6 +21,7 @@ def assert_same(got: dict, want: dict, where: str) -> None:
         else:
             assert got[k] == v, f"{where}: {k}: {got[k]!r} != {v!r}"
 
+
 # (train, track, band of the net consumption in Wh per tonne-km): the bands and the published ranges
 # they are set around are in python/railwatt/library/trains/README.md.
 CASES = [
@@ -61,12 +62,15 @@ def test_every_library_item_is_valid():
 
     for kind in ("trains", "topologies", "tracks", "scenarios"):
         for name, path in library.items(kind).items():
-            r = subprocess.run([sys.executable, "-m", "railwatt", "validate", str(path)], capture_output=True, text=True,
-                               timeout=60)
+            r = subprocess.run(
+                [sys.executable, "-m", "railwatt", "validate", str(path)], capture_output=True, text=True, timeout=60
+            )
             assert r.returncode == 0, (name, r.stdout, r.stderr)
 
 
-@pytest.mark.parametrize("train,switches", SIMULATED, ids=[f"{t}-{json.dumps(s, sort_keys=True)}" for t, s in SIMULATED])
+@pytest.mark.parametrize(
+    "train,switches", SIMULATED, ids=[f"{t}-{json.dumps(s, sort_keys=True)}" for t, s in SIMULATED]
+)
 def test_simulations_are_unchanged_to_the_bit(train, switches):
     s = railwatt.simulate(train=train, **switches).summary
     assert_same(s, GOLDEN[key("simulate", train, json.dumps(switches, sort_keys=True))]["simulation"], train)

@@ -16,7 +16,10 @@ def test_switches_lower_traction_losses_on_the_default_run():
         assert_balanced(r.summary)
     assert off.summary["traction_losses_kwh"] < base["traction_losses_kwh"]
     assert opt.summary["traction_losses_kwh"] <= off.summary["traction_losses_kwh"] + 1e-12
-    assert abs(off.summary["traction_losses_all_on_kwh"] - base["traction_losses_kwh"]) < 1e-9 * base["traction_losses_kwh"]
+    assert (
+        abs(off.summary["traction_losses_all_on_kwh"] - base["traction_losses_kwh"])
+        < 1e-9 * base["traction_losses_kwh"]
+    )
     ts = opt.timeseries
     assert {"active_motors", "group_1_power_kw", "group_2_power_kw"} <= set(ts.columns)
     # group powers add up to the motors' shaft power
@@ -26,8 +29,12 @@ def test_switches_lower_traction_losses_on_the_default_run():
 
 
 def test_cli_switches():
-    r = subprocess.run([sys.executable, "-m", "railwatt", "run", "--partial-switch-off", "--load-distribution", "--json"],
-                       capture_output=True, text=True, timeout=120)
+    r = subprocess.run(
+        [sys.executable, "-m", "railwatt", "run", "--partial-switch-off", "--load-distribution", "--json"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert r.returncode == 0, r.stderr
     s = json.loads(r.stdout)
     assert s["traction_loss_saving_kwh"] > 0

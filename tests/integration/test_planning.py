@@ -34,8 +34,10 @@ def test_regional_140_plan(mode):
 
 
 def test_coasting_saves_traction_energy_against_reduced_speed():
-    e = {m: railwatt.plan(track="regional_140", mode=m).summary["energy_wheel_traction_kwh"]
-         for m in ("all-out", "reduced-speed", "coasting")}
+    e = {
+        m: railwatt.plan(track="regional_140", mode=m).summary["energy_wheel_traction_kwh"]
+        for m in ("all-out", "reduced-speed", "coasting")
+    }
     assert e["coasting"] < e["reduced-speed"] < e["all-out"]
 
 
@@ -94,8 +96,10 @@ rows:
 
 def test_bad_tracks_name_the_row(tmp_path):
     f = tmp_path / "bad.csv"
-    f.write_text("stop,distance_km,speed_limit_kmh,travel_time_s,stopping_time_min,arrival_s,departure_s\n"
-                 "A,0,80,,,,0\nB,2,80,165,-1,165,225\nC,1.5,0,165,1,390,450\n")
+    f.write_text(
+        "stop,distance_km,speed_limit_kmh,travel_time_s,stopping_time_min,arrival_s,departure_s\n"
+        "A,0,80,,,,0\nB,2,80,165,-1,165,225\nC,1.5,0,165,1,390,450\n"
+    )
     r = railwatt_cli("plan", "--track", str(f))
     assert r.returncode == 2
     assert "rows[1].stopping_time_min: negative dwell" in r.stderr and str(f) in r.stderr

@@ -17,9 +17,18 @@ import railwatt
 from railwatt.report import energy_flows, section_table, summary_table, write_outputs
 from railwatt.scenario import load_scenario, run_scenario
 
-ENERGIES = ["energy_pantograph_consumed_kwh", "energy_pantograph_regenerated_kwh", "energy_pantograph_net_kwh",
-            "energy_wheel_traction_kwh", "energy_wheel_braking_kwh", "energy_electrodynamic_brake_kwh",
-            "energy_friction_brake_kwh", "energy_rheostat_kwh", "energy_auxiliary_kwh", "energy_unserved_kwh"]
+ENERGIES = [
+    "energy_pantograph_consumed_kwh",
+    "energy_pantograph_regenerated_kwh",
+    "energy_pantograph_net_kwh",
+    "energy_wheel_traction_kwh",
+    "energy_wheel_braking_kwh",
+    "energy_electrodynamic_brake_kwh",
+    "energy_friction_brake_kwh",
+    "energy_rheostat_kwh",
+    "energy_auxiliary_kwh",
+    "energy_unserved_kwh",
+]
 
 
 @pytest.fixture(scope="module")
@@ -102,11 +111,25 @@ def test_html_report_renders_in_headless_chromium(default_outputs, tmp_path):
     assert not re.search(r"<(script|link|img)[^>]+(src|href)=[\"']?(https?:)?//", html)
     shot = tmp_path / "report.png"
     # and the browser gets no network: anything the page tried to fetch would fail in the console
-    r = subprocess.run([browser, "--headless=new", "--no-sandbox", "--disable-gpu", "--hide-scrollbars",
-                        "--host-resolver-rules=MAP * ~NOTFOUND",
-                        "--enable-logging=stderr", "--log-level=0", "--virtual-time-budget=8000",
-                        "--window-size=1400,2400", f"--screenshot={shot}", (out / "report.html").as_uri()],
-                       capture_output=True, text=True, timeout=120)
+    r = subprocess.run(
+        [
+            browser,
+            "--headless=new",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--hide-scrollbars",
+            "--host-resolver-rules=MAP * ~NOTFOUND",
+            "--enable-logging=stderr",
+            "--log-level=0",
+            "--virtual-time-budget=8000",
+            "--window-size=1400,2400",
+            f"--screenshot={shot}",
+            (out / "report.html").as_uri(),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     console = [l for l in r.stderr.splitlines() if ":CONSOLE" in l]
     assert not console, console
     assert shot.exists() and shot.stat().st_size > 20_000
@@ -141,10 +164,16 @@ def test_an_interrupted_run_leaves_no_corrupt_output(tmp_path):
 
 def test_run_with_a_scenario_file_and_errors(tmp_path):
     scen = tmp_path / "s.yaml"
-    scen.write_text("general_inputs: {track: regional_140, trajectory_mode: all-out, season: winter}\n"
-                    "output_specification: {formats: [json]}\n")
-    r = subprocess.run([sys.executable, "-m", "railwatt", "run", str(scen), "--out", str(tmp_path / "o"), "--json"],
-                       capture_output=True, text=True, timeout=120)
+    scen.write_text(
+        "general_inputs: {track: regional_140, trajectory_mode: all-out, season: winter}\n"
+        "output_specification: {formats: [json]}\n"
+    )
+    r = subprocess.run(
+        [sys.executable, "-m", "railwatt", "run", str(scen), "--out", str(tmp_path / "o"), "--json"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert r.returncode == 0, r.stderr
     assert json.loads(r.stdout)["season"] == "winter"
     assert (tmp_path / "o" / "summary.json").exists()

@@ -14,9 +14,11 @@ from railwatt.sweep import run_sweep
 
 SWEEP = {
     "base": "default",
-    "axes": [{"path": "train.vehicle.mass_t", "values": [110, 122, 140]},
-             {"path": "general_inputs.season", "values": ["summer", "winter"]},
-             {"path": "topology_specification.storage", "values": ["none"]}],
+    "axes": [
+        {"path": "train.vehicle.mass_t", "values": [110, 122, 140]},
+        {"path": "general_inputs.season", "values": ["summer", "winter"]},
+        {"path": "topology_specification.storage", "values": ["none"]},
+    ],
     "chunk": 2,
 }
 
@@ -32,8 +34,11 @@ def test_rows_match_single_runs_and_do_not_depend_on_workers(tmp_path):
     assert len(one) == 6 and (one["status"] == "ok").all()
     assert _values(one).equals(_values(two)) and _values(one).equals(_values(dask))
     # each row is the run of that variant, to the last bit
-    direct = railwatt.run(season="winter", storage="none",
-                          train={**railwatt.load_train(), "vehicle": {**railwatt.load_train()["vehicle"], "mass_t": 140}})
+    direct = railwatt.run(
+        season="winter",
+        storage="none",
+        train={**railwatt.load_train(), "vehicle": {**railwatt.load_train()["vehicle"], "mass_t": 140}},
+    )
     row = one[(one["train.vehicle.mass_t"] == 140) & (one["general_inputs.season"] == "winter")].iloc[0]
     assert row["energy_pantograph_net_kwh"] == direct.simulation.summary["energy_pantograph_net_kwh"]
     assert (tmp_path / "one" / "results.parquet").exists()
@@ -86,14 +91,22 @@ def test_a_killed_dask_worker_still_gives_every_row_once(tmp_path):
 def test_sweep_command(tmp_path):
     f = tmp_path / "s.yaml"
     f.write_text("base: default\naxes:\n  - {path: train.vehicle.mass_t, range: {start: 110, stop: 130, step: 10}}\n")
-    r = subprocess.run([sys.executable, "-m", "railwatt", "sweep", str(f), "--in-process", "--out", str(tmp_path / "o")],
-                       capture_output=True, text=True, timeout=300)
+    r = subprocess.run(
+        [sys.executable, "-m", "railwatt", "sweep", str(f), "--in-process", "--out", str(tmp_path / "o")],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert r.returncode == 0, r.stderr
     t = pd.read_parquet(tmp_path / "o" / "results.parquet")
     assert list(t["train.vehicle.mass_t"]) == [110.0, 120.0, 130.0]
     assert (tmp_path / "o" / "sweep_train.vehicle.mass_t.png").exists()
     bad = tmp_path / "b.yaml"
     bad.write_text("axes:\n  - {path: general_inputs.seasons, values: [winter]}\n")
-    r = subprocess.run([sys.executable, "-m", "railwatt", "sweep", str(bad), "--in-process"], capture_output=True,
-                       text=True, timeout=60)
+    r = subprocess.run(
+        [sys.executable, "-m", "railwatt", "sweep", str(bad), "--in-process"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert r.returncode == 2 and "axes[0].path" in r.stderr

@@ -10,13 +10,25 @@ import railwatt
 
 TRAIN = railwatt.load_train()
 
-numbers = st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.integers(-10**6, 10**6), st.text(max_size=4),
-                    st.none(), st.lists(st.floats(0, 1), max_size=3))
-fields = st.sampled_from([
-    ("vehicle", "mass_t"), ("vehicle", "rotating_mass_factor"), ("vehicle", "wheel_diameter_m"),
-    ("vehicle", "max_speed_kmh"), ("components", "gearbox"), ("components", "transformer"),
-    ("infrastructure", "receptivity_kw"), ("vehicle", "adhesion"),
-])
+numbers = st.one_of(
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.integers(-(10**6), 10**6),
+    st.text(max_size=4),
+    st.none(),
+    st.lists(st.floats(0, 1), max_size=3),
+)
+fields = st.sampled_from(
+    [
+        ("vehicle", "mass_t"),
+        ("vehicle", "rotating_mass_factor"),
+        ("vehicle", "wheel_diameter_m"),
+        ("vehicle", "max_speed_kmh"),
+        ("components", "gearbox"),
+        ("components", "transformer"),
+        ("infrastructure", "receptivity_kw"),
+        ("vehicle", "adhesion"),
+    ]
+)
 
 
 @settings(max_examples=60, deadline=None)
@@ -35,8 +47,7 @@ def test_corrupted_trains(field, value):
 
 
 @settings(max_examples=40, deadline=None)
-@given(speeds=st.lists(st.floats(0, 60), min_size=2, max_size=40),
-       dt=st.floats(0.1, 30), grad=st.floats(-30, 30))
+@given(speeds=st.lists(st.floats(0, 60), min_size=2, max_size=40), dt=st.floats(0.1, 30), grad=st.floats(-30, 30))
 def test_random_profiles_balance(speeds, dt, grad):
     n = len(speeds)
     prof = {"time_s": [i * dt for i in range(n)], "speed_mps": speeds, "gradient_permille": [grad] * n}

@@ -9,7 +9,6 @@ use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughpu
 use railwatt_core::spec::{SimulationOptions, TopologySpec, TrainSpec};
 use railwatt_core::{simulate, Model, Trajectory};
 
-
 fn train_spec() -> TrainSpec {
     railwatt_core::spec::from_json("train", &lib("trains/regional_emu_15kv.yaml")).unwrap()
 }

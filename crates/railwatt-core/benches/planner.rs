@@ -9,7 +9,6 @@ use railwatt_core::spec::track::TrackSpec;
 use railwatt_core::spec::TrainSpec;
 use railwatt_core::vehicle::Vehicle;
 
-
 fn regional_140() -> TrackSpec {
     common::track("regional_140")
 }

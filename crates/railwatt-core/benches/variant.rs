@@ -8,7 +8,6 @@ use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use railwatt_core::spec::{SimulationOptions, TopologySpec, TrainSpec};
 use railwatt_core::{simulate_recorded, Model, Trajectory};
 
-
 fn bench(c: &mut Criterion) {
     let train_json = lib("trains/regional_emu_15kv.yaml");
     let topo_json = lib("topologies/T01.yaml");

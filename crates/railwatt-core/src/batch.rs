@@ -166,7 +166,13 @@ fn resolve(batch: &Batch, bases: &[std::result::Result<Value, String>], v: &Vari
         }
     };
     let train = doc("train", Some(v.train));
-    let docs = (doc("topology", v.topology), doc("train_topology", v.train_topology), doc("track", v.track), doc("options", v.options), doc("plan_options", v.plan_options));
+    let docs = (
+        doc("topology", v.topology),
+        doc("train_topology", v.train_topology),
+        doc("track", v.track),
+        doc("options", v.options),
+        doc("plan_options", v.plan_options),
+    );
     let Some(train) = train.filter(|_| issues.is_empty()) else {
         return Err(Error::Spec(issues));
     };

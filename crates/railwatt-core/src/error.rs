@@ -170,10 +170,7 @@ impl Issues {
         if ok {
             for i in 1..xs.len() {
                 if xs[i] <= xs[i - 1] {
-                    self.push(
-                        format!("{path}[{i}]"),
-                        format!("axis not strictly increasing ({} after {})", xs[i], xs[i - 1]),
-                    );
+                    self.push(format!("{path}[{i}]"), format!("axis not strictly increasing ({} after {})", xs[i], xs[i - 1]));
                     return false;
                 }
             }

@@ -104,7 +104,8 @@ pub fn simulate_json(train: &str, topology: &str, profile: &str, options: &str) 
             serde_json::Value::Null
         }
     };
-    let case = CaseSpec { train: value("train", train), topology: Some(value("topology", topology)), options: Some(value("options", options)), ..Default::default() };
+    let case =
+        CaseSpec { train: value("train", train), topology: Some(value("topology", topology)), options: Some(value("options", options)), ..Default::default() };
     let profile = spec::from_json::<spec::ProfileSpec>("profile", profile).map_err(|e| issues.extend(e.issues().to_vec())).ok();
     match (issues.is_empty(), profile) {
         (true, Some(p)) => run_case(&case, Some(&p)).map(|(_, r)| r),
@@ -173,7 +174,8 @@ pub fn validate_document(kind: &str, json: &str, train: Option<&str>) -> Vec<Spe
         "topology" => {
             let g = spec::parse_all::<spec::TopologySpec>("topology", &value);
             let (Some(g), true) = (g.value, g.issues.is_empty()) else { return g.issues };
-            let t = train.map(|t| serde_json::from_str::<serde_json::Value>(t).map_err(|e| e.to_string()).map(|v| spec::parse_all::<spec::TrainSpec>("train", &v)));
+            let t =
+                train.map(|t| serde_json::from_str::<serde_json::Value>(t).map_err(|e| e.to_string()).map(|v| spec::parse_all::<spec::TrainSpec>("train", &v)));
             match t {
                 Some(Ok(spec::Parsed { value: Some(t), issues, .. })) if issues.is_empty() => {
                     chain::compile(&t, &g, spec::Season::default()).err().map(|e| e.issues().to_vec()).unwrap_or_default()

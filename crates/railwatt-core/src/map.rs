@@ -191,7 +191,13 @@ mod tests {
         let mut v = -0.1;
         while v < 1.4 {
             let i = x.partition_point(|&xi| xi <= v).saturating_sub(1).min(x.len() - 2);
-            let want = if v <= 0.0 { 0.5 } else if v >= 1.25 { 0.5 + 0.3 * 1.25 } else { 0.5 + 0.3 * (x[i] + (v - x[i])) };
+            let want = if v <= 0.0 {
+                0.5
+            } else if v >= 1.25 {
+                0.5 + 0.3 * 1.25
+            } else {
+                0.5 + 0.3 * (x[i] + (v - x[i]))
+            };
             assert!((m.eval(v) - want).abs() < 1e-12, "at {v}");
             v += 0.000_7;
         }

@@ -86,11 +86,11 @@ mod tests {
         assert_eq!(bisect(0.0, 1.0, 0.0, 4, |_| true), 0.9375);
     }
 
-
     #[test]
     fn finds_roots_of_curved_functions() {
         // a convex and a concave function, each end kept often by plain regula falsi
-        for (f, root) in [(&(|x: f64| x.powi(5) - 0.5) as &dyn Fn(f64) -> f64, 0.5f64.powf(0.2)), (&|x: f64| 1.0 - (3.0 * x).exp() / 10.0, (10f64).ln() / 3.0)] {
+        for (f, root) in [(&(|x: f64| x.powi(5) - 0.5) as &dyn Fn(f64) -> f64, 0.5f64.powf(0.2)), (&|x: f64| 1.0 - (3.0 * x).exp() / 10.0, (10f64).ln() / 3.0)]
+        {
             let mut n = 0;
             let x = illinois::<()>(0.0, f(0.0), 1.0, f(1.0), 1e-12, 0.0, 100, |x| {
                 n += 1;

@@ -129,10 +129,7 @@ impl Trajectory {
             let dt = p.time_s[i] - p.time_s[i - 1];
             pos.push(pos[i - 1] + 0.5 * (speed[i - 1] + speed[i]) * dt);
         }
-        let position_deviation_max_m = p
-            .position_m
-            .as_ref()
-            .map(|given| given.iter().zip(&pos).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max));
+        let position_deviation_max_m = p.position_m.as_ref().map(|given| given.iter().zip(&pos).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max));
         Ok(Trajectory {
             time_s: p.time_s.clone(),
             speed_mps: speed,

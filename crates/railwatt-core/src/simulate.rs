@@ -111,12 +111,7 @@ pub fn simulate_recorded(model: &Model, traj: &Trajectory, record: bool) -> Resu
                 p_out: col!("{}_p_out_kw", node.id),
                 loss: Some(col!("{}_loss_kw", node.id)),
             }),
-            NodeModel::DcLink => node_cols.push(NodeCols {
-                node: i,
-                p_in: col!("{}_in_kw", node.id),
-                p_out: col!("{}_out_kw", node.id),
-                loss: None,
-            }),
+            NodeModel::DcLink => node_cols.push(NodeCols { node: i, p_in: col!("{}_in_kw", node.id), p_out: col!("{}_out_kw", node.id), loss: None }),
             // its signals are the storage columns below
             NodeModel::Storage { .. } => {}
             NodeModel::Load { .. } => {
@@ -224,10 +219,7 @@ pub fn simulate_recorded(model: &Model, traj: &Trajectory, record: bool) -> Resu
         let w_pu = vm * ch.speed_pu_per_mps;
         let p_wanted = f_ed * vm;
         let Some(p_ed) = ch.solve_limited(&mut st, p_wanted, w_pu, neutral, dt) else {
-            return Err(Error::Simulation(format!(
-                "step {i} at t = {} s: the DC link cannot absorb even zero electrodynamic braking",
-                traj.time_s[i]
-            )));
+            return Err(Error::Simulation(format!("step {i} at t = {} s: the DC link cannot absorb even zero electrodynamic braking", traj.time_s[i])));
         };
         if p_ed != p_wanted {
             f_ed = if vm > 0.0 { p_ed / vm } else { 0.0 };
@@ -241,7 +233,11 @@ pub fn simulate_recorded(model: &Model, traj: &Trajectory, record: bool) -> Resu
 
         let c = &mut cols.data;
         let adh = if f_ed >= 0.0 {
-            if g_adh_t > 0.0 { f_ed / g_adh_t } else { 0.0 }
+            if g_adh_t > 0.0 {
+                f_ed / g_adh_t
+            } else {
+                0.0
+            }
         } else if g_adh_b > 0.0 {
             -f_ed / g_adh_b
         } else {
@@ -392,15 +388,7 @@ pub fn simulate_recorded(model: &Model, traj: &Trajectory, record: bool) -> Resu
     s.storage_stored_change_kwh = e_st_stored * k;
     let conv_loss: f64 = ch.storages.iter().filter_map(|u| u.converter).map(|c| loss_j[c]).sum();
     s.storage_losses_kwh = (e_st_loss + conv_loss) * k;
-    s.storage = ch
-        .storages
-        .iter()
-        .enumerate()
-        .map(|(u, unit)| StorageSummary {
-            id: unit.id.clone(),
-            soc_end: unit.model.soc(&st.storage[u]),
-        })
-        .collect();
+    s.storage = ch.storages.iter().enumerate().map(|(u, unit)| StorageSummary { id: unit.id.clone(), soc_end: unit.model.soc(&st.storage[u]) }).collect();
     let v_first = traj.speed_mps[0];
     let v_last = traj.speed_mps[n];
     let de_kin = 0.5 * veh.mass_eff * (v_last * v_last - v_first * v_first);
@@ -456,19 +444,14 @@ pub fn simulate_recorded(model: &Model, traj: &Trajectory, record: bool) -> Resu
         ));
     }
     if s.energy_unserved_kwh > 0.0 {
-        s.warnings.push(format!(
-            "{:.3} kWh of demand could not be served in neutral sections (see column unserved_kw)",
-            s.energy_unserved_kwh
-        ));
+        s.warnings.push(format!("{:.3} kWh of demand could not be served in neutral sections (see column unserved_kw)", s.energy_unserved_kwh));
     }
     if s.cooling_unconverged_steps > 0 {
         s.warnings.push(format!("the cooling loop did not converge in {} steps", s.cooling_unconverged_steps));
     }
     if let Some(d) = s.position_deviation_max_m {
         if d > 1.0 + 0.01 * distance {
-            s.warnings.push(format!(
-                "the given positions differ from those integrated from the speed by up to {d:.1} m: positions are taken from the speed"
-            ));
+            s.warnings.push(format!("the given positions differ from those integrated from the speed by up to {d:.1} m: positions are taken from the speed"));
         }
     }
     Ok(Results { columns: cols, summary: s })

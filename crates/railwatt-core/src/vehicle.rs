@@ -52,7 +52,12 @@ impl Resistance {
 #[derive(Debug, Clone)]
 pub enum Effort {
     /// Fig. 14: constant force, then constant power up to `v2`, then force as 1/v^2.
-    Parametric { f_max: f64, p_max: f64, v1: f64, v2: f64 },
+    Parametric {
+        f_max: f64,
+        p_max: f64,
+        v1: f64,
+        v2: f64,
+    },
     Table(Map1D),
 }
 
@@ -64,10 +69,9 @@ impl Effort {
                 let p_max = max_power_kw * 1e3;
                 Effort::Parametric { f_max, p_max, v1: p_max / f_max, v2: v2_kmh.map(|v| v * KMH).unwrap_or(f64::INFINITY) }
             }
-            EffortSpec::Table { speed_kmh, force_kn } => Effort::Table(Map1D::new(
-                speed_kmh.iter().map(|v| v * KMH).collect(),
-                force_kn.iter().map(|f| f * 1e3).collect(),
-            )),
+            EffortSpec::Table { speed_kmh, force_kn } => {
+                Effort::Table(Map1D::new(speed_kmh.iter().map(|v| v * KMH).collect(), force_kn.iter().map(|f| f * 1e3).collect()))
+            }
         }
     }
 

@@ -197,10 +197,7 @@ fn gradient_and_curve_forces_by_hand() {
 fn motor_map_is_interpolated_in_load_and_speed() {
     // a 2-D motor map; at a chosen operating point the motor's electrical power is checked by hand
     let (t, g) = constant_chain_json(1.0, 0.123, 1.0, 1.0, 0.0);
-    let t = t.replace(
-        r#""efficiency": 0.123"#,
-        r#""efficiency": {"power_pu": [0.0, 1.0], "speed_pu": [0.0, 1.0], "values": [[0.8, 0.9], [0.9, 0.96]]}"#,
-    );
+    let t = t.replace(r#""efficiency": 0.123"#, r#""efficiency": {"power_pu": [0.0, 1.0], "speed_pu": [0.0, 1.0], "values": [[0.8, 0.9], [0.9, 0.96]]}"#);
     assert!(t.contains("speed_pu"), "replacement of the motor map failed");
     let (train, topo) = (parse_train(&t), parse_topology(&g));
     let v = 20.0;

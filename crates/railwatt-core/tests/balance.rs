@@ -117,7 +117,16 @@ fn repeated_steps_reuse_their_solution_to_the_bit() {
     // a neutral section over a cruise and the dwell after it
     prof.neutral_section = Some(prof.time_s.iter().map(|&t| (1500.0..1900.0).contains(&t)).collect());
     let mut cases = Vec::new();
-    for name in ["regional_emu_15kv", "regional_emu_15kv_etransformer", "battery_emu_15kv", "freight_traxx_15kv", "high_speed_25kv", "intercity_1500v", "metro_750v", "tram_dlc_750v"] {
+    for name in [
+        "regional_emu_15kv",
+        "regional_emu_15kv_etransformer",
+        "battery_emu_15kv",
+        "freight_traxx_15kv",
+        "high_speed_25kv",
+        "intercity_1500v",
+        "metro_750v",
+        "tram_dlc_750v",
+    ] {
         let t = train(name);
         let topo = topology(t.topology.as_deref().unwrap_or("T01"));
         cases.push((t, topo));

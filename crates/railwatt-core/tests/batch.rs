@@ -84,7 +84,15 @@ fn run_summary(t: &railwatt_core::spec::TrainSpec, o: &SimulationOptions) -> rai
 #[test]
 fn planned_variants_are_their_own_runs() {
     let track = serde_json::to_string(&regional_140()).unwrap();
-    let planned = |overrides: Vec<Override>| Variant { train: 0, topology: Some(1), track: Some(3), plan_options: Some(4), options: Some(2), overrides, ..Default::default() };
+    let planned = |overrides: Vec<Override>| Variant {
+        train: 0,
+        topology: Some(1),
+        track: Some(3),
+        plan_options: Some(4),
+        options: Some(2),
+        overrides,
+        ..Default::default()
+    };
     let b = Batch {
         texts: vec![train_json("regional_emu_15kv"), topology_json("T01"), "{}".into(), track.clone(), r#"{"mode": "coasting"}"#.into()],
         profiles: vec![],

@@ -22,10 +22,7 @@ fn issues(t: &Value, g: &Value, p: &Value) -> Vec<(String, String, String)> {
 
 fn expect(t: &Value, g: &Value, p: &Value, doc: &str, path: &str, words: &str) {
     let is = issues(t, g, p);
-    assert!(
-        is.iter().any(|(d, pa, m)| d == doc && pa == path && m.contains(words)),
-        "expected {doc}: {path}: ...{words}..., got {is:?}"
-    );
+    assert!(is.iter().any(|(d, pa, m)| d == doc && pa == path && m.contains(words)), "expected {doc}: {path}: ...{words}..., got {is:?}");
     for (_, _, m) in &is {
         assert!(!m.contains('\n'), "a message spans lines: {m}");
     }

@@ -13,9 +13,7 @@ use railwatt_core::Model;
 
 fn default_profile() -> ProfileSpec {
     let t = train("regional_emu_15kv");
-    plan(&Vehicle::from_spec(&t.vehicle), &regional_140(), &PlanOptions { mode: Mode::Coasting, ..Default::default() })
-        .unwrap()
-        .to_profile()
+    plan(&Vehicle::from_spec(&t.vehicle), &regional_140(), &PlanOptions { mode: Mode::Coasting, ..Default::default() }).unwrap().to_profile()
 }
 
 fn with(switch_off: bool, optimal: bool) -> SimulationOptions {

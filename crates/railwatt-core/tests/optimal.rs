@@ -127,7 +127,11 @@ fn reference(veh: &Vehicle, k: &railwatt_core::spec::track::TrackSpec, h: f64, m
         }
         let i = ((v / h).floor() as usize).min(sp.len() - 2);
         let w = ((v - sp[i]) / (sp[i + 1] - sp[i])).clamp(0.0, 1.0);
-        if w == 0.0 { j[i] } else { (1.0 - w) * j[i] + w * j[i + 1] }
+        if w == 0.0 {
+            j[i]
+        } else {
+            (1.0 - w) * j[i] + w * j[i + 1]
+        }
     };
     let step = |kk: usize, v0: f64, v1: f64| -> (f64, f64) {
         let ds = g.s[kk + 1] - g.s[kk];
@@ -293,7 +297,9 @@ fn plans_keep_limits_comfort_timetable_and_balance() {
             assert!((s.achieved_s - s.scheduled_s).abs() <= 1.0, "{tn} on {kn}: {} s for {} s", s.achieved_s, s.scheduled_s);
         }
         let opts = r#"{"mode": "energy-optimal"}"#;
-        let (p, r) = railwatt_core::plan_and_simulate_documents(&train_json(tn), &topology_json(t.topology.as_deref().unwrap_or("T01")), &track_json(&k), opts, "{}").unwrap();
+        let (p, r) =
+            railwatt_core::plan_and_simulate_documents(&train_json(tn), &topology_json(t.topology.as_deref().unwrap_or("T01")), &track_json(&k), opts, "{}")
+                .unwrap();
         assert_balanced(&r);
         assert_eq!(r.summary.traction_limit_exceeded_steps, 0);
         assert!((r.summary.energy_wheel_traction_kwh - p.energy_wheel_traction_j / 3.6e6).abs() < 1e-9 * r.summary.energy_wheel_traction_kwh);
@@ -380,7 +386,12 @@ fn the_pantograph_objective_credits_the_chain() {
     }
     // without the chain the objective is refused
     let veh = Vehicle::from_spec(&train("regional_emu_15kv").vehicle);
-    let e = plan(&veh, &track("tram_line"), &PlanOptions { mode: Mode::EnergyOptimal, objective: railwatt_core::planner::optimal::Objective::Pantograph, ..Default::default() }).unwrap_err();
+    let e = plan(
+        &veh,
+        &track("tram_line"),
+        &PlanOptions { mode: Mode::EnergyOptimal, objective: railwatt_core::planner::optimal::Objective::Pantograph, ..Default::default() },
+    )
+    .unwrap_err();
     assert!(e.issues().iter().any(|i| i.path == "objective"), "{e}");
 }
 

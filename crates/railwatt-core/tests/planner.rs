@@ -58,7 +58,15 @@ fn regional_140_keeps_the_timetable_in_both_timetable_modes() {
         assert_eq!(p.sections.len(), 14);
         for s in &p.sections {
             if s.all_out_s < s.scheduled_s {
-                assert!((s.achieved_s - s.scheduled_s).abs() <= 1.0, "{:?}: {} -> {} achieved {} s, scheduled {} s", mode, s.from, s.to, s.achieved_s, s.scheduled_s);
+                assert!(
+                    (s.achieved_s - s.scheduled_s).abs() <= 1.0,
+                    "{:?}: {} -> {} achieved {} s, scheduled {} s",
+                    mode,
+                    s.from,
+                    s.to,
+                    s.achieved_s,
+                    s.scheduled_s
+                );
                 assert_eq!(s.mode, mode.name());
             } else {
                 assert_eq!(s.mode, "all-out");
@@ -81,7 +89,12 @@ fn all_out_is_fastest_and_coasting_needs_less_traction_than_reduced_speed() {
         assert!(a.sections[i].achieved_s <= r.sections[i].achieved_s + 1e-9);
         assert!(a.sections[i].achieved_s <= c.sections[i].achieved_s + 1e-9);
     }
-    assert!(c.energy_wheel_traction_j < r.energy_wheel_traction_j, "coasting {} kWh, reduced {} kWh", c.energy_wheel_traction_j / 3.6e6, r.energy_wheel_traction_j / 3.6e6);
+    assert!(
+        c.energy_wheel_traction_j < r.energy_wheel_traction_j,
+        "coasting {} kWh, reduced {} kWh",
+        c.energy_wheel_traction_j / 3.6e6,
+        r.energy_wheel_traction_j / 3.6e6
+    );
     assert!(r.energy_wheel_traction_j < a.energy_wheel_traction_j);
     // the timetable: 4140 s from the departure at A to the arrival at O
     assert!((c.duration_s - 4140.0).abs() < 14.0, "{}", c.duration_s);

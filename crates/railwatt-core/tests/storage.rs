@@ -51,9 +51,21 @@ fn storage_lowers_rheostat_and_net_energy_on_a_non_receptive_line() {
         assert!(net < none.summary.energy_pantograph_net_kwh, "{choice:?}: net {net} vs {}", none.summary.energy_pantograph_net_kwh);
         assert!(s.energy_storage_charged_kwh > 0.0 && s.energy_storage_discharged_kwh > 0.0);
         // terminal energy = stored change + internal losses
-        let internal: f64 = r.columns.names.iter().zip(&r.columns.data).filter(|(n, _)| n.ends_with("_internal_loss_kw")).map(|(_, c)| c.iter().zip(r.columns.get("duration_s").unwrap()).map(|(p, dt)| p * dt).sum::<f64>()).sum::<f64>() / 3600.0;
+        let internal: f64 = r
+            .columns
+            .names
+            .iter()
+            .zip(&r.columns.data)
+            .filter(|(n, _)| n.ends_with("_internal_loss_kw"))
+            .map(|(_, c)| c.iter().zip(r.columns.get("duration_s").unwrap()).map(|(p, dt)| p * dt).sum::<f64>())
+            .sum::<f64>()
+            / 3600.0;
         let terminal = s.energy_storage_charged_kwh - s.energy_storage_discharged_kwh;
-        assert!((terminal - (s.storage_stored_change_kwh + internal)).abs() < 1e-6 * (1.0 + terminal.abs()), "{terminal} vs {}", s.storage_stored_change_kwh + internal);
+        assert!(
+            (terminal - (s.storage_stored_change_kwh + internal)).abs() < 1e-6 * (1.0 + terminal.abs()),
+            "{terminal} vs {}",
+            s.storage_stored_change_kwh + internal
+        );
     }
 }
 
@@ -82,7 +94,13 @@ fn branch_line() -> TrackSpec {
         electrified: Some(el),
         ..Default::default()
     };
-    let mut rows = vec![row(Some("A"), 0.0, 120.0, true), row(None, 10.0, 120.0, false), row(Some("B"), 15.0, 120.0, false), row(None, 20.0, 120.0, true), row(Some("C"), 30.0, 0.0, true)];
+    let mut rows = vec![
+        row(Some("A"), 0.0, 120.0, true),
+        row(None, 10.0, 120.0, false),
+        row(Some("B"), 15.0, 120.0, false),
+        row(None, 20.0, 120.0, true),
+        row(Some("C"), 30.0, 0.0, true),
+    ];
     rows[0].departure_s = Some(0.0);
     rows[2].travel_time_s = Some(560.0);
     rows[2].stopping_time_min = Some(1.0);

@@ -65,10 +65,36 @@ fn results_to_py(py: Python<'_>, res: railwatt_core::Results) -> PyResult<(Vec<S
 
 /// The planned steps as columns; `drive` is the code of railwatt_core::planner::section::Drive.
 fn plan_steps<'py>(py: Python<'py>, plan: &Plan) -> PyResult<Table<'py>> {
-    let names = ["time_s", "duration_s", "position_m", "distance_m", "speed_start_mps", "speed_end_mps", "acceleration_mps2", "drive", "gradient_permille", "curve_radius_m", "tunnel", "neutral_section"];
+    let names = [
+        "time_s",
+        "duration_s",
+        "position_m",
+        "distance_m",
+        "speed_start_mps",
+        "speed_end_mps",
+        "acceleration_mps2",
+        "drive",
+        "gradient_permille",
+        "curve_radius_m",
+        "tunnel",
+        "neutral_section",
+    ];
     let mut cols = vec![Vec::with_capacity(plan.steps.len()); names.len()];
     for s in &plan.steps {
-        let row = [s.t, s.dt, s.s, s.ds, s.v0, s.v1, s.acceleration(), s.drive as u8 as f64, s.gradient_permille, s.radius, s.tunnel as u8 as f64, s.neutral as u8 as f64];
+        let row = [
+            s.t,
+            s.dt,
+            s.s,
+            s.ds,
+            s.v0,
+            s.v1,
+            s.acceleration(),
+            s.drive as u8 as f64,
+            s.gradient_permille,
+            s.radius,
+            s.tunnel as u8 as f64,
+            s.neutral as u8 as f64,
+        ];
         for (c, v) in cols.iter_mut().zip(row) {
             c.push(v);
         }

@@ -30,7 +30,9 @@ def read_document(path) -> dict:
         mark = getattr(e, "problem_mark", None)
         where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else ""
         problem = getattr(e, "problem", None) or str(e).splitlines()[0]
-        raise SpecError([(str(path), where, f"not valid {'JSON' if path.suffix == '.json' else 'YAML'}: {problem}")]) from None
+        raise SpecError(
+            [(str(path), where, f"not valid {'JSON' if path.suffix == '.json' else 'YAML'}: {problem}")]
+        ) from None
     if not isinstance(data, dict):
         raise SpecError([(str(path), "", f"expected a mapping of fields at the top, found {type(data).__name__}")])
     check_finite(data, str(path))

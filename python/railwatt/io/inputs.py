@@ -18,8 +18,16 @@ from .track import read_track
 from .workbooks import read_efficiency_map
 
 #: the columns of a profile as the core takes them
-PROFILE_COLUMNS = ("time_s", "speed_mps", "position_m", "gradient_permille", "curve_radius_m", "tunnel",
-                   "neutral_section", "electrified")
+PROFILE_COLUMNS = (
+    "time_s",
+    "speed_mps",
+    "position_m",
+    "gradient_permille",
+    "curve_radius_m",
+    "tunnel",
+    "neutral_section",
+    "electrified",
+)
 
 
 @dataclass(frozen=True)
@@ -37,7 +45,7 @@ def load_train(train: str | Path | Mapping[str, Any] | None = None) -> Loaded:
     loaded = _document("trains", train, library.DEFAULT_TRAIN, "train")
     base = Path(loaded.source).parent if not loaded.source.startswith("<") else Path.cwd()
     components = loaded.doc.get("components")
-    for comp in (components.values() if isinstance(components, dict) else ()):
+    for comp in components.values() if isinstance(components, dict) else ():
         eff = comp.get("efficiency") if isinstance(comp, dict) else None
         if isinstance(eff, dict) and "file" in eff:
             comp["efficiency"] = read_efficiency_map(base / str(eff["file"]), str(eff.get("sheet", "efficiencymap")))

@@ -8,8 +8,20 @@ from pathlib import Path
 from ..errors import SpecError
 from .documents import read_document
 
-COLUMNS = ("stop", "distance_km", "speed_limit_kmh", "height_m", "travel_time_s", "stopping_time_min",
-           "arrival_s", "departure_s", "curve_radius_m", "tunnel", "neutral_section", "electrified")
+COLUMNS = (
+    "stop",
+    "distance_km",
+    "speed_limit_kmh",
+    "height_m",
+    "travel_time_s",
+    "stopping_time_min",
+    "arrival_s",
+    "departure_s",
+    "curve_radius_m",
+    "tunnel",
+    "neutral_section",
+    "electrified",
+)
 NUMERIC = COLUMNS[1:9]
 
 
@@ -38,8 +50,11 @@ def read_track(path) -> dict:
 
 def rows_from_table(df, file: str) -> list:
     df = df.rename(columns=lambda c: str(c).strip())
-    issues = [(file, c, f"unknown column (the columns of the manual's Table 1 are: {', '.join(COLUMNS)})")
-              for c in df.columns if c not in COLUMNS]
+    issues = [
+        (file, c, f"unknown column (the columns of the manual's Table 1 are: {', '.join(COLUMNS)})")
+        for c in df.columns
+        if c not in COLUMNS
+    ]
     for c in ("distance_km", "speed_limit_kmh"):
         if c not in df.columns:
             issues.append((file, c, "missing column"))
@@ -49,7 +64,11 @@ def rows_from_table(df, file: str) -> list:
     for i, rec in enumerate(df.to_dict("records")):
         row = {}
         for c, raw in rec.items():
-            if raw is None or (isinstance(raw, float) and math.isnan(raw)) or (isinstance(raw, str) and not raw.strip()):
+            if (
+                raw is None
+                or (isinstance(raw, float) and math.isnan(raw))
+                or (isinstance(raw, str) and not raw.strip())
+            ):
                 continue
             if c == "stop":
                 row[c] = str(raw).strip()

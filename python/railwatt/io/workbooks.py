@@ -55,7 +55,7 @@ def read_efficiency_map(path, sheet: str = "efficiencymap") -> dict:
     powers, values, issues = [], [], []
     for r in range(head + 1, len(rows) + 1):
         row = rows[r - 1]
-        if row[0] is None and all(v is None for v in row[1:n + 1]):
+        if row[0] is None and all(v is None for v in row[1 : n + 1]):
             break
         if not _num(row[0]):
             issues.append((f, _cell(ws, r, 1), f"{row[0]!r} is not a number (the power of this row)"))
@@ -76,12 +76,18 @@ def read_efficiency_map(path, sheet: str = "efficiencymap") -> dict:
     scale = lambda xs: [x / 100.0 for x in xs] if max(xs) > 1.5 else [float(x) for x in xs]
     flat = [v for line in values for v in line]
     eta_scale = 100.0 if max(flat) > 1.5 else 1.0
-    return {"power_pu": scale(powers), "speed_pu": scale([float(s) for s in speeds]),
-            "values": [[v / eta_scale for v in line] for line in values]}
+    return {
+        "power_pu": scale(powers),
+        "speed_pu": scale([float(s) for s in speeds]),
+        "values": [[v / eta_scale for v in line] for line in values],
+    }
 
 
-SCENARIO_SHEETS = {"General_Inputs": "general_inputs", "Topology_Specification": "topology_specification",
-                   "Output_Specification": "output_specification"}
+SCENARIO_SHEETS = {
+    "General_Inputs": "general_inputs",
+    "Topology_Specification": "topology_specification",
+    "Output_Specification": "output_specification",
+}
 
 
 def read_scenario_workbook(path) -> dict:
@@ -96,7 +102,9 @@ def read_scenario_workbook(path) -> dict:
         raise SpecError([(str(path), "", f"not a readable XLSX workbook: {e}")]) from None
     missing = [s for s in ("General_Inputs",) if s not in wb.sheetnames]
     if missing:
-        raise SpecError([(str(path), missing[0], f"no sheet '{missing[0]}' (the workbook has: {', '.join(wb.sheetnames)})")])
+        raise SpecError(
+            [(str(path), missing[0], f"no sheet '{missing[0]}' (the workbook has: {', '.join(wb.sheetnames)})")]
+        )
     doc, issues = {}, []
     for sheet, section in SCENARIO_SHEETS.items():
         if sheet not in wb.sheetnames:

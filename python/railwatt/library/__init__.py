@@ -47,6 +47,7 @@ def roots() -> list[Path]:
     one (``trains/``, ``topologies/``, ``tracks/``, ``profiles/``, ``scenarios/``)."""
     return [ROOT, *_plugin_roots()]
 
+
 DEFAULT_TRAIN = "regional_emu_15kv"
 DEFAULT_PROFILE = "regional_140_example"
 DEFAULT_TOPOLOGY = "T01"
@@ -82,4 +83,6 @@ def resolve(kind: str, name_or_path) -> Path:
         if found is not None:
             return found
     what = {"topologies": "topology"}.get(kind, kind[:-1])
-    raise SpecError([(s, "", f"no such file, and no library {what} of that name (library {kind}: {', '.join(names(kind))})")])
+    raise SpecError(
+        [(s, "", f"no such file, and no library {what} of that name (library {kind}: {', '.join(names(kind))})")]
+    )

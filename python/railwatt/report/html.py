@@ -30,12 +30,21 @@ def figures(result, plan=None):
     f.update_layout(title="Speed over position", xaxis_title="position [km]", yaxis_title="speed [km/h]")
     figs.append(("speed", f))
     f = go.Figure()
-    for c, name in (("pantograph_kw", "pantograph"), ("power_wheel_kw", "wheel"), ("auxiliary_kw", "auxiliaries"),
-                    ("rheostat_kw", "rheostat")):
+    for c, name in (
+        ("pantograph_kw", "pantograph"),
+        ("power_wheel_kw", "wheel"),
+        ("auxiliary_kw", "auxiliaries"),
+        ("rheostat_kw", "rheostat"),
+    ):
         f.add_scatter(x=ts["time_s"], y=ts[c], name=name, mode="lines", line={"shape": "hv"})
     for u in s["storage"]:
-        f.add_scatter(x=ts["time_s"], y=ts[f"{u['id']}_power_kw"], name=f"{u['id']} (+ charging)", mode="lines",
-                      line={"shape": "hv"})
+        f.add_scatter(
+            x=ts["time_s"],
+            y=ts[f"{u['id']}_power_kw"],
+            name=f"{u['id']} (+ charging)",
+            mode="lines",
+            line={"shape": "hv"},
+        )
     f.update_layout(title="Power flows over time", xaxis_title="time [s]", yaxis_title="power [kW]")
     figs.append(("power", f))
     flows = energy_flows(s)
@@ -44,11 +53,18 @@ def figures(result, plan=None):
         for x in (a, b):
             if x not in labels:
                 labels.append(x)
-    f = go.Figure(go.Sankey(
-        valueformat=".2f", valuesuffix=" kWh",
-        node={"label": labels, "pad": 18},
-        link={"source": [labels.index(a) for a, _, _ in flows], "target": [labels.index(b) for _, b, _ in flows],
-              "value": [v for _, _, v in flows]}))
+    f = go.Figure(
+        go.Sankey(
+            valueformat=".2f",
+            valuesuffix=" kWh",
+            node={"label": labels, "pad": 18},
+            link={
+                "source": [labels.index(a) for a, _, _ in flows],
+                "target": [labels.index(b) for _, b, _ in flows],
+                "value": [v for _, _, v in flows],
+            },
+        )
+    )
     f.update_layout(title=f"Energy flows, kWh (net at the pantograph {s['energy_pantograph_net_kwh']:.1f} kWh)")
     figs.append(("sankey", f))
     if s["storage"]:
@@ -65,16 +81,31 @@ def write_html(path, result, plan, sections) -> None:
     parts = []
     for i, (name, fig) in enumerate(figures(result, plan)):
         parts.append(f'<section id="{name}">' + fig.to_html(full_html=False, include_plotlyjs=(i == 0)) + "</section>")
-    key = ["distance_km", "duration_s", "energy_pantograph_net_kwh", "energy_pantograph_consumed_kwh",
-           "energy_pantograph_regenerated_kwh", "energy_wheel_traction_kwh", "energy_auxiliary_kwh",
-           "losses_total_kwh", "energy_rheostat_kwh", "energy_friction_brake_kwh", "energy_unserved_kwh", "wh_per_km"]
+    key = [
+        "distance_km",
+        "duration_s",
+        "energy_pantograph_net_kwh",
+        "energy_pantograph_consumed_kwh",
+        "energy_pantograph_regenerated_kwh",
+        "energy_wheel_traction_kwh",
+        "energy_auxiliary_kwh",
+        "losses_total_kwh",
+        "energy_rheostat_kwh",
+        "energy_friction_brake_kwh",
+        "energy_unserved_kwh",
+        "wh_per_km",
+    ]
     facts = "".join(f"<tr><th>{_html.escape(k)}</th><td>{s[k]:.3f}</td></tr>" for k in key)
     table = sections.to_html(index=False, float_format=lambda x: f"{x:.3f}", classes="sections", border=0)
     warn = "".join(f"<li>{_html.escape(w)}</li>" for w in s["warnings"])
     src = result.inputs.sources
-    used = [("train", f"{s['train']} ({src.get('train', '')})"), ("topology", f"{s['topology']} ({src.get('topology', '')})"),
-            ("track or profile", src.get("profile", "")), ("season", s["season"]),
-            ("trajectory mode", plan.summary["mode"] if plan is not None else "the profile as given")]
+    used = [
+        ("train", f"{s['train']} ({src.get('train', '')})"),
+        ("topology", f"{s['topology']} ({src.get('topology', '')})"),
+        ("track or profile", src.get("profile", "")),
+        ("season", s["season"]),
+        ("trajectory mode", plan.summary["mode"] if plan is not None else "the profile as given"),
+    ]
     inputs = "".join(f"<tr><th>{_html.escape(k)}</th><td>{_html.escape(str(v))}</td></tr>" for k, v in used)
     title = _html.escape(f"railwatt: {s['train']} ({s['topology']}, {s['season']})")
     doc = f"""<!DOCTYPE html>
@@ -85,10 +116,10 @@ th,td{{padding:2px 8px;text-align:right;border-bottom:1px solid #ddd}} table.sec
 <h1>{title}</h1>
 <h2>Inputs</h2>
 <table class="inputs">{inputs}</table>
-{'<ul class="warnings">' + warn + '</ul>' if warn else ''}
+{'<ul class="warnings">' + warn + "</ul>" if warn else ""}
 <h2>Summary</h2>
 <table class="summary">{facts}</table>
-{''.join(parts)}
+{"".join(parts)}
 <h2>Sections</h2>
 {table}
 </body></html>

@@ -49,7 +49,7 @@ def per_step_energies(ts, storage_ids=()) -> pd.DataFrame:
     losses = [c for c in ts.columns if c.endswith("_loss_kw") and not c.endswith("_internal_loss_kw")]
     e["losses_kwh"] = sum((_energy(ts, c) for c in losses), np.zeros(len(ts)))
     for c in losses:
-        e[f"loss_{c[:-len('_loss_kw')]}_kwh"] = _energy(ts, c)
+        e[f"loss_{c[: -len('_loss_kw')]}_kwh"] = _energy(ts, c)
     storage = [f"{i}_power_kw" for i in storage_ids]
     if storage:
         e["energy_storage_charged_kwh"] = sum(_energy(ts, c, "+") for c in storage)
@@ -68,7 +68,9 @@ def section_table(result, plan=None) -> pd.DataFrame:
     rows.insert(0, "start_km", first.to_numpy())
     peak = pd.Series(ts["pantograph_kw"].to_numpy()).groupby(ids).max()
     rows["peak_pantograph_power_kw"] = peak.to_numpy()
-    rows["wh_per_km"] = np.where(rows["distance_km"] > 0, rows["energy_pantograph_net_kwh"] * 1e3 / rows["distance_km"], 0.0)
+    rows["wh_per_km"] = np.where(
+        rows["distance_km"] > 0, rows["energy_pantograph_net_kwh"] * 1e3 / rows["distance_km"], 0.0
+    )
     names = [f"section {i + 1}" for i in range(len(rows))]
     rows.insert(0, "section", names)
     if plan is not None and len(plan.sections) == len(rows):
@@ -124,8 +126,14 @@ def summary_table(result, plan=None) -> pd.DataFrame:
         add("scheduled running time (sum of sections)", sched, "s")
         add("deviation from the timetable", ach - sched, "s")
     for k, v in s.items():
-        if k.startswith("energy_") or k in ("losses_total_kwh", "traction_losses_kwh", "traction_losses_all_on_kwh",
-                                           "traction_loss_saving_kwh", "storage_losses_kwh", "storage_stored_change_kwh"):
+        if k.startswith("energy_") or k in (
+            "losses_total_kwh",
+            "traction_losses_kwh",
+            "traction_losses_all_on_kwh",
+            "traction_loss_saving_kwh",
+            "storage_losses_kwh",
+            "storage_stored_change_kwh",
+        ):
             add(k[:-4].replace("_", " ") if k.endswith("_kwh") else k, v, "kWh")
     for k, v in sorted(s["losses_kwh"].items()):
         add(f"losses {k}", v, "kWh")
@@ -141,7 +149,11 @@ def summary_table(result, plan=None) -> pd.DataFrame:
     # comfort loads as the season's base auxiliary load, at the loads
     comfort = s["energy_auxiliary_base_kwh"]
     add("EN 50591 comfort functions (base auxiliary load, at the loads)", comfort, "kWh")
-    add("EN 50591 traction with its auxiliaries (net pantograph energy less comfort)", s["energy_pantograph_net_kwh"] - comfort, "kWh")
+    add(
+        "EN 50591 traction with its auxiliaries (net pantograph energy less comfort)",
+        s["energy_pantograph_net_kwh"] - comfort,
+        "kWh",
+    )
     add("energy balance residual (pantograph)", s["energy_balance_residual"], "")
     add("energy balance residual (vehicle)", s["vehicle_balance_residual"], "")
     return pd.DataFrame(rows, columns=["quantity", "value", "unit"])

@@ -19,8 +19,14 @@ if TYPE_CHECKING:
 FORMATS = ("xlsx", "html", "csv", "parquet", "json", "png")
 
 
-def write_outputs(out_dir: str | Path, formats: Sequence[str], result: SimulationResult, plan: PlanResult | None = None,
-                  scenario: Scenario | None = None, progress: Callable[[str], None] | None = None) -> list[Path]:
+def write_outputs(
+    out_dir: str | Path,
+    formats: Sequence[str],
+    result: SimulationResult,
+    plan: PlanResult | None = None,
+    scenario: Scenario | None = None,
+    progress: Callable[[str], None] | None = None,
+) -> list[Path]:
     """Writes the requested formats; returns the files written."""
     from .. import __version__
     from .tables import section_table, summary_table
@@ -32,9 +38,14 @@ def write_outputs(out_dir: str | Path, formats: Sequence[str], result: Simulatio
         raise SpecError([("--format", unknown[0], f"unknown format (use {', '.join(FORMATS)})")])
     summary = summary_table(result, plan)
     sections = section_table(result, plan)
-    inputs = {"railwatt_version": __version__, "scenario": scenario.document if scenario else None, "train": result.inputs.train,
-              "topology": result.inputs.topology, "track_or_profile": result.inputs.sources.get("profile"),
-              "options": result.inputs.options}
+    inputs = {
+        "railwatt_version": __version__,
+        "scenario": scenario.document if scenario else None,
+        "train": result.inputs.train,
+        "topology": result.inputs.topology,
+        "track_or_profile": result.inputs.sources.get("profile"),
+        "options": result.inputs.options,
+    }
     written = []
     for fmt in formats:
         say(f"writing {fmt}")
@@ -53,7 +64,9 @@ def write_outputs(out_dir: str | Path, formats: Sequence[str], result: Simulatio
             from .xlsx import write_workbook
 
             std = scenario.output.get("standard_output") if scenario else None
-            written.append(atomic(out / "results.xlsx", lambda p: write_workbook(p, result, plan, summary, sections, inputs, std)))
+            written.append(
+                atomic(out / "results.xlsx", lambda p: write_workbook(p, result, plan, summary, sections, inputs, std))
+            )
         elif fmt == "html":
             from .html import write_html
 

@@ -7,8 +7,19 @@ import json
 
 import yaml
 
-DEFAULT_STANDARD = ["time_s", "position_m", "speed_kmh", "acceleration_mps2", "force_wheel_kn", "power_wheel_kw",
-                    "pantograph_kw", "auxiliary_kw", "rheostat_kw", "force_friction_kn", "adhesion_utilisation"]
+DEFAULT_STANDARD = [
+    "time_s",
+    "position_m",
+    "speed_kmh",
+    "acceleration_mps2",
+    "force_wheel_kn",
+    "power_wheel_kw",
+    "pantograph_kw",
+    "auxiliary_kw",
+    "rheostat_kw",
+    "force_friction_kn",
+    "adhesion_utilisation",
+]
 
 
 def write_workbook(path, result, plan, summary, sections, inputs, standard=None) -> None:
@@ -56,8 +67,14 @@ def write_workbook(path, result, plan, summary, sections, inputs, standard=None)
     def chart(title, x, ys, x_title, anchor):
         ch = wb.add_chart({"type": "scatter", "subtype": "straight"})
         for y in ys:
-            ch.add_series({"name": y, "categories": ["Standard_Output", 1, col[x], n, col[x]],
-                           "values": ["Standard_Output", 1, col[y], n, col[y]], "line": {"width": 1.25}})
+            ch.add_series(
+                {
+                    "name": y,
+                    "categories": ["Standard_Output", 1, col[x], n, col[x]],
+                    "values": ["Standard_Output", 1, col[y], n, col[y]],
+                    "line": {"width": 1.25},
+                }
+            )
         ch.set_title({"name": title})
         ch.set_x_axis({"name": x_title})
         ch.set_size({"width": 900, "height": 360})
@@ -82,7 +99,9 @@ def write_workbook(path, result, plan, summary, sections, inputs, standard=None)
     for key in ("scenario", "options", "train", "topology", "track_or_profile"):
         ws.write(r, 0, key, bold)
         r += 1
-        text = yaml.safe_dump(inputs[key], sort_keys=False, width=200) if not isinstance(inputs[key], str) else inputs[key]
+        text = (
+            yaml.safe_dump(inputs[key], sort_keys=False, width=200) if not isinstance(inputs[key], str) else inputs[key]
+        )
         for line in text.splitlines():
             ws.write(r, 0, line)
             r += 1

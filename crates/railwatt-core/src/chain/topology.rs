@@ -1,14 +1,14 @@
 //! Compiles a topology (a tree of blocks given as data) with the train's component data into a
 //! [`Chain`]: checks the structure, resolves each block's data and fixes the evaluation order.
 
+use super::StorageUnit;
 use super::{Chain, Node, NodeModel, RheostatBranch};
 use crate::component::{self, Compiled};
 use crate::control::TractionGroups;
-use super::StorageUnit;
 use crate::error::{Error, Issues, Result};
 use crate::spec::topology::block_kinds;
-use crate::spec::train::{ComponentSpec, TrainSpec};
 use crate::spec::topology::BlockSpec;
+use crate::spec::train::{ComponentSpec, TrainSpec};
 use crate::spec::{AuxConnection, Season, SimulationOptions, StorageChoice, StoragePriority, TopologySpec};
 use std::collections::HashMap;
 
@@ -207,17 +207,11 @@ pub fn compile(train: &TrainSpec, topology: &TopologySpec, season: Season) -> Re
         let name = b.data.as_deref().unwrap_or(&b.id);
         let Some(c) = train.components.get(name) else {
             let have: Vec<&str> = train.components.keys().map(|s| s.as_str()).collect();
-            is.push(
-                format!("blocks[{i}].data"),
-                format!("block '{}' has no data: the train has no component '{name}' (it has: {})", b.id, have.join(", ")),
-            );
+            is.push(format!("blocks[{i}].data"), format!("block '{}' has no data: the train has no component '{name}' (it has: {})", b.id, have.join(", ")));
             continue;
         };
         if c.kind() != k {
-            is.push(
-                format!("blocks[{i}].data"),
-                format!("block '{}' is a {k} but the train's component '{name}' is a {}", b.id, c.kind()),
-            );
+            is.push(format!("blocks[{i}].data"), format!("block '{}' is a {k} but the train's component '{name}' is a {}", b.id, c.kind()));
             continue;
         }
         match c {
@@ -239,9 +233,7 @@ pub fn compile(train: &TrainSpec, topology: &TopologySpec, season: Season) -> Re
         return Err(Error::Spec(is.list));
     }
     // cooling demand joins the first auxiliary load
-    let cooled: Vec<usize> = (0..blocks.len())
-        .filter(|&i| matches!(&models[i], Some(NodeModel::Block(b)) if b.p_cool > 0.0))
-        .collect();
+    let cooled: Vec<usize> = (0..blocks.len()).filter(|&i| matches!(&models[i], Some(NodeModel::Block(b)) if b.p_cool > 0.0)).collect();
     let cooling_load = kinds.iter().position(|k| *k == "auxiliary_load");
     let p_cool_sum: f64 = cooled.iter().map(|&i| if let Some(NodeModel::Block(b)) = &models[i] { b.p_cool } else { 0.0 }).sum();
     if !cooled.is_empty() && cooling_load.is_none() {
@@ -319,17 +311,13 @@ pub fn compile(train: &TrainSpec, topology: &TopologySpec, season: Season) -> Re
     let storage_tops: Vec<usize> = storages.iter().map(|u| u.converter.unwrap_or(u.node)).collect();
     let rheostat_top = rheostat.map(|(r, c)| c.unwrap_or(r));
     let dc_traction_child = children[dc_link].iter().copied().find(|&c| c == motor || is_ancestor(c, motor));
-    let dc_aux_children: Vec<usize> = children[dc_link]
-        .iter()
-        .copied()
-        .filter(|c| Some(*c) != dc_traction_child && Some(*c) != rheostat_top && !storage_tops.contains(c))
-        .collect();
+    let dc_aux_children: Vec<usize> =
+        children[dc_link].iter().copied().filter(|c| Some(*c) != dc_traction_child && Some(*c) != rheostat_top && !storage_tops.contains(c)).collect();
     let side_roots: Vec<usize> = side.iter().copied().filter(|&i| parent[i].map(|p| path.contains(&p)).unwrap_or(false)).collect();
 
     let p_cool_of = |i: usize| nodes[i].block().map(|b| b.p_cool).unwrap_or(0.0);
     type Cooled = Vec<(usize, f64)>;
-    let (cooled_fixed, cooled_loop): (Cooled, Cooled) =
-        cooled.iter().map(|&i| (i, p_cool_of(i))).partition(|(i, _)| below_fixed.contains(i));
+    let (cooled_fixed, cooled_loop): (Cooled, Cooled) = cooled.iter().map(|&i| (i, p_cool_of(i))).partition(|(i, _)| below_fixed.contains(i));
     let rheostat_idle_w = match rheostat {
         Some((_, Some(c))) => nodes[c].block().map(|b| b.eval(0.0, 0.0)).unwrap_or(0.0),
         _ => 0.0,
@@ -402,10 +390,7 @@ pub fn configure_traction(chain: &mut Chain, train: &TrainSpec, switch_off: bool
     let r = n_mot / n_inv;
     let mname = topology_data_name(chain, motor);
     if r.fract() != 0.0 || r < 1.0 {
-        is.push(
-            format!("components.{mname}.n"),
-            format!("{n_mot} motors on {n_inv} inverters: load distribution needs a whole number of motors per inverter"),
-        );
+        is.push(format!("components.{mname}.n"), format!("{n_mot} motors on {n_inv} inverters: load distribution needs a whole number of motors per inverter"));
         return Err(Error::Spec(is.list));
     }
     let t_max = match train.components.get(&mname) {
@@ -413,19 +398,7 @@ pub fn configure_traction(chain: &mut Chain, train: &TrainSpec, switch_off: bool
         _ => None,
     };
     let w_pu_per_rad_s = chain.speed_pu_per_mps / chain.motor_rad_s_per_mps;
-    chain.traction = Some(TractionGroups::new(
-        motor,
-        inverter,
-        n_inv as u32,
-        r,
-        mb.p_max,
-        t_max,
-        switch_off,
-        optimise,
-        w_pu_per_rad_s,
-        &mb,
-        &ib,
-    ));
+    chain.traction = Some(TractionGroups::new(motor, inverter, n_inv as u32, r, mb.p_max, t_max, switch_off, optimise, w_pu_per_rad_s, &mb, &ib));
     Ok(())
 }
 
@@ -484,7 +457,11 @@ pub fn specialise(topology: &TopologySpec, train: &TrainSpec, options: &Simulati
             }
             .map(|b| b.id.clone());
             let Some(target) = target else {
-                return Err(Error::spec("options", "auxiliary_connection", "this topology has no transformer to connect the auxiliaries to (DC topologies connect them to the DC link)"));
+                return Err(Error::spec(
+                    "options",
+                    "auxiliary_connection",
+                    "this topology has no transformer to connect the auxiliaries to (DC topologies connect them to the DC link)",
+                ));
             };
             for b in t.blocks.iter_mut().filter(|b| b.kind == "auxiliary_converter") {
                 b.feeds = Some(target.clone());

@@ -23,13 +23,7 @@ pub enum Compiled {
 }
 
 fn block_from_params(b: &BlockParams) -> Block {
-    Block::new(
-        b.n as f64,
-        b.p_max_kw * 1e3,
-        EfficiencyMap::from_spec(&b.efficiency),
-        b.p_idle_kw * 1e3,
-        b.p_cool,
-    )
+    Block::new(b.n as f64, b.p_max_kw * 1e3, EfficiencyMap::from_spec(&b.efficiency), b.p_idle_kw * 1e3, b.p_cool)
 }
 
 /// Compiles a validated component for a season.
@@ -39,13 +33,9 @@ pub fn compile(spec: &ComponentSpec, season: Season) -> Compiled {
             Compiled::Block(Block::new(1.0, 1.0, EfficiencyMap::from_spec(&crate::spec::EfficiencySpec::Constant(*efficiency)), 0.0, 0.0))
         }
         ComponentSpec::Motor(MotorSpec { n, p_max_kw, efficiency, p_idle_kw, p_cool, .. })
-        | ComponentSpec::MotorInverter(MotorInverterSpec { n, p_max_kw, efficiency, p_idle_kw, p_cool, .. }) => Compiled::Block(Block::new(
-            *n as f64,
-            p_max_kw * 1e3,
-            EfficiencyMap::from_spec(efficiency),
-            p_idle_kw * 1e3,
-            *p_cool,
-        )),
+        | ComponentSpec::MotorInverter(MotorInverterSpec { n, p_max_kw, efficiency, p_idle_kw, p_cool, .. }) => {
+            Compiled::Block(Block::new(*n as f64, p_max_kw * 1e3, EfficiencyMap::from_spec(efficiency), p_idle_kw * 1e3, *p_cool))
+        }
         ComponentSpec::Battery(b) => Compiled::Storage(crate::storage::Storage::Battery(crate::storage::Battery::new(b))),
         ComponentSpec::Dlc(d) => Compiled::Storage(crate::storage::Storage::Dlc(crate::storage::Dlc::new(d))),
         ComponentSpec::Rheostat(RheostatSpec { p_max_kw, .. }) => Compiled::Rheostat { p_max_w: p_max_kw * 1e3 },

@@ -8,12 +8,12 @@ pub mod optimal;
 pub mod section;
 
 use crate::error::{Error, Issues, Result};
+pub use crate::spec::plan_options::{Mode, Objective, PlanOptions};
 use crate::spec::track::TrackSpec;
 use crate::spec::ProfileSpec;
 use crate::vehicle::Vehicle;
 use line::{Line, SectionGrid};
 use optimal::{PantographMap, StepCost};
-pub use crate::spec::plan_options::{Mode, Objective, PlanOptions};
 use section::{Drive, DriveParams, Driver, SectionRun};
 use serde::Serialize;
 
@@ -118,13 +118,7 @@ pub fn plan_with(veh: &Vehicle, track: &TrackSpec, opts: &PlanOptions, pantograp
         Some((a, b)) => (opts.max_acceleration_mps2.unwrap_or(a), opts.max_deceleration_mps2.unwrap_or(b)),
         None => match (opts.max_acceleration_mps2, opts.max_deceleration_mps2) {
             (Some(a), Some(b)) => (a, b),
-            _ => {
-                return Err(Error::spec(
-                    "train",
-                    "vehicle.comfort",
-                    "the planner needs the comfort limits (max_acceleration_mps2, max_deceleration_mps2)",
-                ))
-            }
+            _ => return Err(Error::spec("train", "vehicle.comfort", "the planner needs the comfort limits (max_acceleration_mps2, max_deceleration_mps2)")),
         },
     };
     is.positive_upto("max_acceleration_mps2", a_c, 5.0);
@@ -175,9 +169,7 @@ pub fn plan_with(veh: &Vehicle, track: &TrackSpec, opts: &PlanOptions, pantograp
                 return Err(Error::spec(
                     "plan_options",
                     "total_time_s",
-                    format!(
-                        "{t:.1} s is less than the all-out running time {all_out_total:.1} s plus the dwells {dwells:.1} s: the run cannot be that fast"
-                    ),
+                    format!("{t:.1} s is less than the all-out running time {all_out_total:.1} s plus the dwells {dwells:.1} s: the run cannot be that fast"),
                 ));
             }
             Some(running)
@@ -194,9 +186,7 @@ pub fn plan_with(veh: &Vehicle, track: &TrackSpec, opts: &PlanOptions, pantograp
             _ => StepCost::Wheel,
         };
         // sections that all-out cannot keep to the timetable are driven all-out
-        let chosen: Vec<usize> = (0..secs.len())
-            .filter(|&i| total.is_some() || secs[i].all_out.time_s < secs[i].scheduled - opts.tolerance_s)
-            .collect();
+        let chosen: Vec<usize> = (0..secs.len()).filter(|&i| total.is_some() || secs[i].all_out.time_s < secs[i].scheduled - opts.tolerance_s).collect();
         let cases: Vec<optimal::Case> =
             chosen.iter().map(|&i| optimal::Case { grid: &secs[i].grid, all_out: &secs[i].all_out, sa: secs[i].sa, sb: secs[i].sb }).collect();
         let targets: Vec<f64> = chosen.iter().map(|&i| secs[i].scheduled).collect();
@@ -320,15 +310,7 @@ fn wheel_traction_j(veh: &Vehicle, steps: &[Step]) -> f64 {
 /// Fits `p_va` (reduced speed) or `b_c` (coasting; speed reduced too where coasting alone cannot
 /// absorb the margin) so that the section takes `scheduled` seconds. The section time falls
 /// continuously as either grows.
-fn fit(
-    driver: &Driver,
-    grid: &SectionGrid,
-    mode: Mode,
-    scheduled: f64,
-    tol: f64,
-    env: &[f64],
-    run: &mut SectionRun,
-) -> DriveParams {
+fn fit(driver: &Driver, grid: &SectionGrid, mode: Mode, scheduled: f64, tol: f64, env: &[f64], run: &mut SectionRun) -> DriveParams {
     let time = |p: DriveParams, env: &[f64], run: &mut SectionRun| {
         driver.run(grid, p, env, run);
         run.time_s

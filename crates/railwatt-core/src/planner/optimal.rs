@@ -96,10 +96,18 @@ impl PantographMap {
         let veh = &self.vehicle;
         let x = if f >= 0.0 {
             let ft = veh.traction_max(v);
-            if ft > 0.0 { f / ft } else { 0.0 }
+            if ft > 0.0 {
+                f / ft
+            } else {
+                0.0
+            }
         } else {
             let fb = veh.ed_brake_max(v);
-            if fb > 0.0 { (f / fb).max(-1.0) } else { 0.0 }
+            if fb > 0.0 {
+                (f / fb).max(-1.0)
+            } else {
+                0.0
+            }
         };
         let fv = (v / self.dv).clamp(0.0, (self.nv - 1) as f64);
         let iv = (fv as usize).min(self.nv - 2);
@@ -204,8 +212,20 @@ fn feasible(driver: &Driver, g: &SectionGrid, u: &[f64], lo: &[f64], hi: &[f64])
         let up = |v: f64| reach(driver, g, u, k, v).highest >= next_a;
         let down = |v: f64| reach(driver, g, u, k, v).lowest <= next_b;
         let width = 1e-10 * (1.0 + h);
-        let fa = if up(l) { Some(l) } else if up(h) { Some(bisect(h, l, width, 80, up)) } else { None };
-        let fb = if down(h) { Some(h) } else if down(l) { Some(bisect(l, h, width, 80, down)) } else { None };
+        let fa = if up(l) {
+            Some(l)
+        } else if up(h) {
+            Some(bisect(h, l, width, 80, up))
+        } else {
+            None
+        };
+        let fb = if down(h) {
+            Some(h)
+        } else if down(l) {
+            Some(bisect(l, h, width, 80, down))
+        } else {
+            None
+        };
         if let (Some(fa), Some(fb)) = (fa, fb) {
             if fa <= fb {
                 (a[k], b[k]) = (fa, fb);
@@ -430,8 +450,7 @@ impl<'a> Dp<'a> {
             let (m, p) = (self.j[j - 1], self.j[j + 2]);
             // Lagrange weights on the nodes -1, 0, 1, 2
             let t = w;
-            let c = -t * (t - 1.0) * (t - 2.0) / 6.0 * m + (t + 1.0) * (t - 1.0) * (t - 2.0) / 2.0 * a
-                - (t + 1.0) * t * (t - 2.0) / 2.0 * b
+            let c = -t * (t - 1.0) * (t - 2.0) / 6.0 * m + (t + 1.0) * (t - 1.0) * (t - 2.0) / 2.0 * a - (t + 1.0) * t * (t - 2.0) / 2.0 * b
                 + (t + 1.0) * t * (t - 1.0) / 6.0 * p;
             if c.is_finite() {
                 return c.clamp(a.min(b), a.max(b));
@@ -489,14 +508,14 @@ impl<'a> Dp<'a> {
             });
             let (val, v1, dt, ek, f) = best;
             if !val.is_finite() {
-                return Err(Error::Simulation(format!(
-                    "energy-optimal planning found no way on at km {:.3} (speed {:.1} km/h)",
-                    g.s[k] / 1e3,
-                    v0 * 3.6
-                )));
+                return Err(Error::Simulation(format!("energy-optimal planning found no way on at km {:.3} (speed {:.1} km/h)", g.s[k] / 1e3, v0 * 3.6)));
             }
             let drive = if f > f_tol {
-                if (v1 - v0).abs() <= 1e-9 * (1.0 + v0) { Drive::Cruise } else { Drive::Accelerate }
+                if (v1 - v0).abs() <= 1e-9 * (1.0 + v0) {
+                    Drive::Cruise
+                } else {
+                    Drive::Accelerate
+                }
             } else if f < -f_tol {
                 Drive::Brake
             } else {
@@ -647,7 +666,11 @@ fn touches(c: &Case, (lo, hi): &(Vec<f64>, Vec<f64>), v: &[f64]) -> bool {
 /// The next band half-width when a band has no way through: four times as wide, then the full
 /// range.
 fn widen(w: f64, res: &Resolution) -> f64 {
-    if w >= 16.0 * res.band_mps { f64::INFINITY } else { 4.0 * w }
+    if w >= 16.0 * res.band_mps {
+        f64::INFINITY
+    } else {
+        4.0 * w
+    }
 }
 
 /// How good a solution is for its time target, lower is better: one within a second of the target
@@ -717,11 +740,8 @@ fn plan_group(driver: &Driver, line: &Line, cases: &[Case], total: f64, cost: St
     let mut best: Option<((bool, f64), Vec<Solution>)> = None;
     loop {
         let bands: Vec<(Vec<f64>, Vec<f64>)> = cases.iter().zip(&centers).map(|(c, v)| band(c, v, w)).collect();
-        let mut fdps: Vec<Dp> = cases
-            .par_iter()
-            .zip(bands.par_iter())
-            .map(|(c, (lo, hi))| Dp::new(driver, c.grid, &c.all_out.v, cost, lo, hi, res.speed_step_mps))
-            .collect();
+        let mut fdps: Vec<Dp> =
+            cases.par_iter().zip(bands.par_iter()).map(|(c, (lo, hi))| Dp::new(driver, c.grid, &c.all_out.v, cost, lo, hi, res.speed_step_mps)).collect();
         // later rounds start from a time price that is nearly right
         let grow = if round == 0 { 1.25 } else { 1.05 };
         match fit_all(&mut fdps, total, tol, lambda, grow, 20) {

@@ -69,7 +69,11 @@ pub struct CaseDocs<'a> {
 impl CaseSpec {
     /// What running the case does: plan and simulate with a track, else simulate a profile.
     pub fn task(&self) -> Task {
-        if self.track.is_some() { Task::PlanAndSimulate } else { Task::Simulate }
+        if self.track.is_some() {
+            Task::PlanAndSimulate
+        } else {
+            Task::Simulate
+        }
     }
 
     pub fn docs(&self) -> CaseDocs<'_> {
@@ -193,10 +197,9 @@ pub fn target(path: &str) -> std::result::Result<(&'static str, &str), String> {
             }
         }
         "topology_specification" if !rest.is_empty() => option(head, split_head(rest).0).map(|()| ("options", rest)),
-        "" | "topology_specification" => Err(format!(
-            "a path starts with the document it changes: {}, general_inputs or topology_specification",
-            PARTS.join(", ")
-        )),
+        "" | "topology_specification" => {
+            Err(format!("a path starts with the document it changes: {}, general_inputs or topology_specification", PARTS.join(", ")))
+        }
         // a path without a document is the train's, as `--set vehicle.mass_t=140` has always meant
         _ => Ok(("train", path)),
     }
@@ -237,12 +240,7 @@ pub fn resolve<'a>(docs: CaseDocs<'a>, task: Task) -> Result<Case> {
 
     // the topology: the one named for the case, else the train's own
     let needs_chain = task != Task::Plan || plan_through_chain(docs, &by_part);
-    let own_name = docs
-        .train_topology
-        .and_then(|t| t.get("name"))
-        .or_else(|| docs.train.get("topology"))
-        .and_then(Value::as_str)
-        .map(str::to_string);
+    let own_name = docs.train_topology.and_then(|t| t.get("name")).or_else(|| docs.train.get("topology")).and_then(Value::as_str).map(str::to_string);
     let (topology, topology_doc) = match (docs.topology, docs.train_topology) {
         (Some(t), _) => {
             let name = t.get("name").and_then(Value::as_str).unwrap_or("(unnamed)");
@@ -339,20 +337,15 @@ pub fn resolve<'a>(docs: CaseDocs<'a>, task: Task) -> Result<Case> {
     let (Some(train), Some(options), Some(plan_options)) = (train.value, opts.value, plan.value) else {
         return Err(Error::spec("case", "", "a document could not be read"));
     };
-    Ok(Case {
-        train,
-        topology: topo.and_then(|p| p.value),
-        track: track.and_then(|p| p.value),
-        options,
-        plan_options,
-        warnings,
-        sets,
-        sources,
-    })
+    Ok(Case { train, topology: topo.and_then(|p| p.value), track: track.and_then(|p| p.value), options, plan_options, warnings, sets, sources })
 }
 
 fn origin(o: &Override) -> String {
-    if o.origin.is_empty() { "--set".to_string() } else { o.origin.clone() }
+    if o.origin.is_empty() {
+        "--set".to_string()
+    } else {
+        o.origin.clone()
+    }
 }
 
 /// Whether the plan goes through the chain (the energy-optimal mode's pantograph objective), read

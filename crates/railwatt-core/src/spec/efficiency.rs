@@ -62,10 +62,7 @@ impl EfficiencySpec {
                     is.push(format!("{ax}[0]"), "normalised power must not be negative");
                 }
                 if c.values.len() != c.power_pu.len() {
-                    is.push(
-                        format!("{path}.values"),
-                        format!("has {} values for {} power points", c.values.len(), c.power_pu.len()),
-                    );
+                    is.push(format!("{path}.values"), format!("has {} values for {} power points", c.values.len(), c.power_pu.len()));
                 }
                 for (i, v) in c.values.iter().enumerate() {
                     is.efficiency(&format!("{path}.values[{i}]"), *v);
@@ -73,10 +70,7 @@ impl EfficiencySpec {
             }
             EfficiencySpec::Map(m) => {
                 if !allow_2d {
-                    is.push(
-                        path,
-                        "a 2-D map (power_pu x speed_pu) is only possible for the motor and the motor inverter; give a constant or a 1-D curve",
-                    );
+                    is.push(path, "a 2-D map (power_pu x speed_pu) is only possible for the motor and the motor inverter; give a constant or a 1-D curve");
                     return;
                 }
                 let ax = format!("{path}.power_pu");
@@ -88,17 +82,11 @@ impl EfficiencySpec {
                     is.push(format!("{ax}[0]"), "normalised speed must not be negative");
                 }
                 if m.values.len() != m.power_pu.len() {
-                    is.push(
-                        format!("{path}.values"),
-                        format!("has {} rows for {} power points", m.values.len(), m.power_pu.len()),
-                    );
+                    is.push(format!("{path}.values"), format!("has {} rows for {} power points", m.values.len(), m.power_pu.len()));
                 }
                 for (i, row) in m.values.iter().enumerate() {
                     if row.len() != m.speed_pu.len() {
-                        is.push(
-                            format!("{path}.values[{i}]"),
-                            format!("has {} values for {} speed points", row.len(), m.speed_pu.len()),
-                        );
+                        is.push(format!("{path}.values[{i}]"), format!("has {} values for {} speed points", row.len(), m.speed_pu.len()));
                     }
                     for (j, v) in row.iter().enumerate() {
                         is.efficiency(&format!("{path}.values[{i}][{j}]"), *v);

@@ -1,8 +1,8 @@
 //! File-shaped input structs (serde) and their validation. Units are in the key names. Nothing here
 //! reads files: the front ends hand over JSON text (or build the structs directly).
 
-pub mod efficiency;
 pub mod case;
+pub mod efficiency;
 pub mod options;
 pub mod parse;
 pub mod path;

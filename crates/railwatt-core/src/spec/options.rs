@@ -45,7 +45,11 @@ mod auto_tag {
     }
     pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<(), D::Error> {
         let s = String::deserialize(d)?;
-        if s == "auto" { Ok(()) } else { Err(serde::de::Error::custom("expected \"auto\"")) }
+        if s == "auto" {
+            Ok(())
+        } else {
+            Err(serde::de::Error::custom("expected \"auto\""))
+        }
     }
 }
 mod none_tag {
@@ -55,7 +59,11 @@ mod none_tag {
     }
     pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<(), D::Error> {
         let s = String::deserialize(d)?;
-        if s == "none" { Ok(()) } else { Err(serde::de::Error::custom("expected \"none\"")) }
+        if s == "none" {
+            Ok(())
+        } else {
+            Err(serde::de::Error::custom("expected \"none\""))
+        }
     }
 }
 

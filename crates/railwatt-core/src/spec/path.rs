@@ -87,9 +87,7 @@ pub fn join(a: &str, b: &str) -> String {
 
 /// Whether `path` is `prefix` or a field below it.
 pub fn is_within(path: &str, prefix: &str) -> bool {
-    prefix.is_empty()
-        || path == prefix
-        || (path.len() > prefix.len() && path.starts_with(prefix) && matches!(path.as_bytes()[prefix.len()], b'.' | b'['))
+    prefix.is_empty() || path == prefix || (path.len() > prefix.len() && path.starts_with(prefix) && matches!(path.as_bytes()[prefix.len()], b'.' | b'['))
 }
 
 enum Token {

@@ -117,7 +117,6 @@ impl Default for PlanOptions {
     }
 }
 
-
 impl PlanOptions {
     /// Checks every option; collects every problem.
     pub fn validate(&self, is: &mut crate::error::Issues) {

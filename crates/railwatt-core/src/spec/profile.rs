@@ -47,10 +47,7 @@ impl ProfileSpec {
                 is.push(format!("time_s[{i}]"), format!("{t} is not a finite number"));
                 time_ok = false;
             } else if i > 0 && time_ok && *t <= self.time_s[i - 1] {
-                is.push(
-                    format!("time_s[{i}]"),
-                    format!("time goes backwards or stands still ({t} s after {} s)", self.time_s[i - 1]),
-                );
+                is.push(format!("time_s[{i}]"), format!("time goes backwards or stands still ({t} s after {} s)", self.time_s[i - 1]));
                 time_ok = false;
             }
         }

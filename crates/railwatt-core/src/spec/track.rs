@@ -104,10 +104,7 @@ impl TrackSpec {
         for (i, r) in rows.iter().enumerate() {
             let p = format!("rows[{i}]");
             if is.finite(&format!("{p}.distance_km"), r.distance_km) && i > 0 && r.distance_km <= rows[i - 1].distance_km {
-                is.push(
-                    format!("{p}.distance_km"),
-                    format!("distances must increase ({} km after {} km)", r.distance_km, rows[i - 1].distance_km),
-                );
+                is.push(format!("{p}.distance_km"), format!("distances must increase ({} km after {} km)", r.distance_km, rows[i - 1].distance_km));
             }
             if i < last {
                 if is.finite(&format!("{p}.speed_limit_kmh"), r.speed_limit_kmh) && r.speed_limit_kmh <= 0.0 {
@@ -141,10 +138,7 @@ impl TrackSpec {
                     is.push(format!("{p}.departure_s"), format!("departure {dep} s before arrival {a} s"));
                 } else if let Some(d) = r.stopping_time_min {
                     if ((dep - a) - d * 60.0).abs() > TIME_TOLERANCE_S {
-                        is.push(
-                            format!("{p}.stopping_time_min"),
-                            format!("inconsistent times: {d} min dwell but arrival {a} s and departure {dep} s"),
-                        );
+                        is.push(format!("{p}.stopping_time_min"), format!("inconsistent times: {d} min dwell but arrival {a} s and departure {dep} s"));
                     }
                 }
             }

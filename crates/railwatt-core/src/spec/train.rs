@@ -133,13 +133,7 @@ fn r_max() -> f64 {
 
 impl Default for CurveResistanceSpec {
     fn default() -> Self {
-        CurveResistanceSpec {
-            a_permille_m: roeckl_a(),
-            b_m: roeckl_b(),
-            min_radius_m: r_min(),
-            max_radius_m: r_max(),
-            small_radius_permille: None,
-        }
+        CurveResistanceSpec { a_permille_m: roeckl_a(), b_m: roeckl_b(), min_radius_m: r_min(), max_radius_m: r_max(), small_radius_permille: None }
     }
 }
 
@@ -368,7 +362,10 @@ impl SocCurve {
                 if increasing {
                     for i in 1..values.len() {
                         if values[i] <= values[i - 1] {
-                            is.push(format!("{p}.values[{i}]"), format!("the open-circuit voltage must increase with the state of charge ({} after {})", values[i], values[i - 1]));
+                            is.push(
+                                format!("{p}.values[{i}]"),
+                                format!("the open-circuit voltage must increase with the state of charge ({} after {})", values[i], values[i - 1]),
+                            );
                             break;
                         }
                     }
@@ -614,14 +611,8 @@ impl VehicleSpec {
         let mass_ok = is.positive_upto(&format!("{p}.mass_t"), self.mass_t, 1e5);
         is.within(&format!("{p}.rotating_mass_factor"), self.rotating_mass_factor, 0.0, 1.0);
         is.positive_upto(&format!("{p}.length_m"), self.length_m, 1e4);
-        if is.positive_upto(&format!("{p}.traction_mass_t"), self.traction_mass_t, 1e5)
-            && mass_ok
-            && self.traction_mass_t > self.mass_t
-        {
-            is.push(
-                format!("{p}.traction_mass_t"),
-                format!("{} t exceeds the train mass {} t", self.traction_mass_t, self.mass_t),
-            );
+        if is.positive_upto(&format!("{p}.traction_mass_t"), self.traction_mass_t, 1e5) && mass_ok && self.traction_mass_t > self.mass_t {
+            is.push(format!("{p}.traction_mass_t"), format!("{} t exceeds the train mass {} t", self.traction_mass_t, self.mass_t));
         }
         is.within(&format!("{p}.wheel_diameter_m"), self.wheel_diameter_m, 0.2, 2.0);
         is.positive_upto(&format!("{p}.max_speed_kmh"), self.max_speed_kmh, 1000.0);
@@ -682,10 +673,7 @@ fn validate_effort(p: &str, e: &EffortSpec, is: &mut Issues) {
                 if is.positive_upto(&format!("{p}.v2_kmh"), *v2, 1000.0) && f_ok && p_ok {
                     let v1_kmh = max_power_kw / max_force_kn * 3.6;
                     if *v2 < v1_kmh {
-                        is.push(
-                            format!("{p}.v2_kmh"),
-                            format!("{v2} km/h is below v1 = max_power / max_force = {v1_kmh:.1} km/h"),
-                        );
+                        is.push(format!("{p}.v2_kmh"), format!("{v2} km/h is below v1 = max_power / max_force = {v1_kmh:.1} km/h"));
                     }
                 }
             }
@@ -695,10 +683,7 @@ fn validate_effort(p: &str, e: &EffortSpec, is: &mut Issues) {
                 is.push(format!("{p}.speed_kmh[0]"), "speed must not be negative");
             }
             if force_kn.len() != speed_kmh.len() {
-                is.push(
-                    format!("{p}.force_kn"),
-                    format!("has {} values for {} speeds", force_kn.len(), speed_kmh.len()),
-                );
+                is.push(format!("{p}.force_kn"), format!("has {} values for {} speeds", force_kn.len(), speed_kmh.len()));
             }
             for (i, f) in force_kn.iter().enumerate() {
                 is.non_negative_upto(&format!("{p}.force_kn[{i}]"), *f, 1e5);

@@ -74,11 +74,9 @@ impl Battery {
         // discharge: current, terminal voltage, SoC, and the no-real-root bound v / 2r
         let mut by = Limit::Current;
         let mut i = self.i_max_dis;
-        for (lim, what) in [
-            ((v - self.u_min) / rd, Limit::Voltage),
-            ((s.soc_ah - self.soc_min) * self.capacity_as / dt, Limit::Soc),
-            (v / (2.0 * rd), Limit::Power),
-        ] {
+        for (lim, what) in
+            [((v - self.u_min) / rd, Limit::Voltage), ((s.soc_ah - self.soc_min) * self.capacity_as / dt, Limit::Soc), (v / (2.0 * rd), Limit::Power)]
+        {
             if lim < i {
                 i = lim;
                 by = what;
@@ -107,11 +105,7 @@ impl Battery {
         };
         let loss = i * i * r;
         let stored = -v * i * dt;
-        let next = UnitState {
-            soc_ah: s.soc_ah - i * dt / self.capacity_as,
-            soc_wh: s.soc_wh + stored / self.energy_j,
-            u: v,
-        };
+        let next = UnitState { soc_ah: s.soc_ah - i * dt / self.capacity_as, soc_wh: s.soc_wh + stored / self.energy_j, u: v };
         Outcome { power_w: stored / dt + loss, current_a: i, voltage_v: v - i * r, loss_w: loss, stored_j: stored, next, limit }
     }
 }

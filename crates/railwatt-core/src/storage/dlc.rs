@@ -63,12 +63,7 @@ impl Dlc {
             ic = ic_window;
             cby = Limit::Voltage;
         }
-        Limits {
-            discharge_w: (u * i - r_eff * i * i).max(0.0),
-            charge_w: u * ic + r_eff * ic * ic,
-            discharge_by: by,
-            charge_by: cby,
-        }
+        Limits { discharge_w: (u * i - r_eff * i * i).max(0.0), charge_w: u * ic + r_eff * ic * ic, discharge_by: by, charge_by: cby }
     }
 
     pub fn step(&self, s: &UnitState, p: f64, dt: f64) -> Outcome {

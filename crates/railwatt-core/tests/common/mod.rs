@@ -119,11 +119,7 @@ pub fn parse_topology(json: &str) -> TopologySpec {
 
 /// A profile of `n` steps of `dt` seconds at constant speed `v` (m/s).
 pub fn constant_speed(v: f64, n: usize, dt: f64) -> ProfileSpec {
-    ProfileSpec {
-        time_s: (0..=n).map(|i| i as f64 * dt).collect(),
-        speed_mps: vec![v; n + 1],
-        ..Default::default()
-    }
+    ProfileSpec { time_s: (0..=n).map(|i| i as f64 * dt).collect(), speed_mps: vec![v; n + 1], ..Default::default() }
 }
 
 /// Accelerate at `a` to `v`, cruise, brake at `b` to a stop; 1 s samples (last ones fractional).
