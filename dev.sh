@@ -46,6 +46,24 @@ case "${1:-}" in
     echo "dev.sh: Python tests" >&2
     "$VENV/bin/python" -m pytest -q
     ;;
+  lint)
+    setup debug
+    # the tree's habits: formatting, lints and types (the same tools as in CI)
+    for tool in rustfmt clippy; do
+      if ! cargo "${tool/rustfmt/fmt}" --version >/dev/null 2>&1; then
+        echo "dev.sh: installing the Rust component $tool" >&2
+        rustup component add "$tool"
+      fi
+    done
+    echo "dev.sh: rustfmt, clippy" >&2
+    cargo fmt --all --check
+    cargo clippy --workspace --all-targets -- -D warnings
+    echo "dev.sh: ruff, mypy, stubtest" >&2
+    "$VENV/bin/ruff" check python tests benchmarks scripts
+    "$VENV/bin/ruff" format --check python tests benchmarks scripts
+    "$VENV/bin/mypy"
+    "$VENV/bin/python" -m mypy.stubtest railwatt._core
+    ;;
   bench)
     setup release
     cargo bench -p railwatt-core --bench chain --bench planner --bench variant
@@ -53,7 +71,7 @@ case "${1:-}" in
     "$VENV/bin/python" benchmarks/bench_sweep.py
     ;;
   *)
-    echo "usage: ./dev.sh demo [run options] | test | bench" >&2
+    echo "usage: ./dev.sh demo [run options] | test | lint | bench" >&2
     exit 2
     ;;
 esac

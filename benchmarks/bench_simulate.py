@@ -5,8 +5,9 @@ on timing. Build in release first (./dev.sh bench does)."""
 import statistics
 import time
 
-import railwatt
 from railwatt.simulation import prepare, run
+
+import railwatt
 
 
 def timed(fn, repeat):

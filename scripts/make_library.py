@@ -220,7 +220,6 @@ def trains():
         )
     )
 
-    v = ttob("NL_Intercity_VIRM6")
     out.append(
         train(
             "intercity_1500v",

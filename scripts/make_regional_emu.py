@@ -45,7 +45,7 @@ def grid2(loss):
     return {
         "power_pu": list(P_GRID),
         "speed_pu": list(W_GRID),
-        "values": [[eta(lambda q: loss(q, w), p) for w in W_GRID] for p in P_GRID],
+        "values": [[eta(lambda q, w=w: loss(q, w), p) for w in W_GRID] for p in P_GRID],
     }
 
 

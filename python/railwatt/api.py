@@ -5,7 +5,8 @@ document changed by ``overrides`` (``"train.vehicle.mass_t=140"``, ``("general_i
 
 from __future__ import annotations
 
-from typing import Any, Sequence
+from collections.abc import Sequence
+from typing import Any
 
 from . import case as _case
 from . import library

@@ -7,8 +7,9 @@ from __future__ import annotations
 
 import json
 import re
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Mapping, Sequence
+from typing import Any
 
 import yaml
 
@@ -148,7 +149,7 @@ def run(case: Case) -> RunResult:
     except (_core.SpecError, _core.SimulationError) as e:
         raise _error(case, e) from None
     sim = SimulationResult(table(names, data), json.loads(summary), _inputs(case, json.loads(used)))
-    plan = plan_result(steps, plan_summary) if steps is not None else None
+    plan = plan_result(steps, plan_summary) if steps is not None and plan_summary is not None else None
     return RunResult(plan, sim)
 
 

@@ -16,7 +16,7 @@ from .io.output import write_table
 
 
 def _summary_text(s: dict[str, Any], sources: dict[str, str]) -> str:
-    lines = []
+    lines: list[str] = []
     add = lines.append
     add(f"railwatt {s['train']} on {sources['profile']}")
     add(f"  topology {s['topology']}, season {s['season']}, {s['steps']} steps")
@@ -114,6 +114,8 @@ class _Value(argparse.Action):
 
 
 class _Flag(argparse.BooleanOptionalAction):
+    opt: options.Option
+
     def __call__(
         self, parser: argparse.ArgumentParser, ns: argparse.Namespace, values: Any, option_string: str | None = None
     ) -> None:
@@ -133,7 +135,8 @@ def _option_flags(p: argparse.ArgumentParser, command: str) -> None:
         dest = f"opt_{opt.name}"
         if opt.kind == "flag":
             action = g.add_argument(*flags, action=_Flag, dest=dest, default=None, help=help_text)
-            action.opt = opt  # type: ignore[attr-defined]
+            assert isinstance(action, _Flag)
+            action.opt = opt
         elif opt.kind == "choice":
             g.add_argument(
                 *flags, action=_Value, const=opt, dest=dest, default=None, choices=opt.choices, help=help_text
@@ -406,8 +409,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    command: Callable[[argparse.Namespace], int] = args.func
     try:
-        return args.func(args)
+        return command(args)
     except SpecError as e:
         for line in str(e).splitlines():
             print(f"railwatt: error: {line}", file=sys.stderr)

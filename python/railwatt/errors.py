@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Sequence
+
 
 class SpecError(ValueError):
     """An input (train, topology, profile, options) is invalid.
@@ -9,8 +11,8 @@ class SpecError(ValueError):
     ``issues`` lists every problem found as ``(file, field_path, message)``.
     """
 
-    def __init__(self, issues):
-        self.issues = [tuple(i) for i in issues]
+    def __init__(self, issues: Iterable[Sequence[str]]) -> None:
+        self.issues: list[tuple[str, str, str]] = [(str(i[0]), str(i[1]), str(i[2])) for i in issues]
         super().__init__("\n".join(format_issue(*i) for i in self.issues))
 
 

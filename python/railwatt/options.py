@@ -9,8 +9,9 @@ import difflib
 import functools
 import json
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, Mapping
+from typing import Any
 
 from . import _core
 from .errors import SpecError
@@ -43,7 +44,7 @@ def catalogue() -> dict[str, Option]:
     return out
 
 
-def _collect(out: dict[str, Option], prefix: str, schema: dict, defs: dict) -> None:
+def _collect(out: dict[str, Option], prefix: str, schema: dict[str, Any], defs: dict[str, Any]) -> None:
     for name, prop in schema.get("properties", {}).items():
         ref = _deref(prop, defs)
         path = f"{prefix}.{name}"
@@ -57,12 +58,12 @@ def _collect(out: dict[str, Option], prefix: str, schema: dict, defs: dict) -> N
         out[name] = Option(name, path, kind, choices, prop.get("default"), help_text)
 
 
-def _deref(prop: dict, defs: dict) -> dict:
+def _deref(prop: dict[str, Any], defs: dict[str, Any]) -> dict[str, Any]:
     ref = prop.get("$ref")
     return defs[ref.rsplit("/", 1)[1]] if ref else prop
 
 
-def _kind(schema: dict) -> tuple[str, tuple[str, ...]]:
+def _kind(schema: dict[str, Any]) -> tuple[str, tuple[str, ...]]:
     variants = schema.get("oneOf") or schema.get("anyOf") or [schema]
     choices: list[str] = []
     number = boolean = False

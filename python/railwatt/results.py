@@ -67,9 +67,10 @@ class RunResult:
 def table(names: list[str], data: bytes, drive_col: str | None = None) -> pd.DataFrame:
     """A DataFrame over the core's block of columns, without a copy."""
     block = np.frombuffer(data, dtype="<f8").reshape(len(names), -1)
-    df = pd.DataFrame(block.T, columns=names, copy=False)
+    df: pd.DataFrame = pd.DataFrame(block.T, columns=names, copy=False)
     if drive_col and drive_col in df:
-        df[drive_col] = pd.Categorical.from_codes(df[drive_col].to_numpy().astype(int), DRIVES)
+        codes = df[drive_col].to_numpy().astype(int)
+        df[drive_col] = pd.Categorical.from_codes(codes, categories=list(DRIVES))  # type: ignore[call-overload]
     return df
 
 

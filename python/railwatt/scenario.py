@@ -6,9 +6,10 @@ scenario's file as its origin, so that the core checks it and names it there."""
 from __future__ import annotations
 
 import copy
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Mapping, Sequence
+from typing import Any
 
 from . import case as _case
 from . import library

@@ -31,11 +31,11 @@ import itertools
 import json
 import math
 import re
-import sys
 import time
+from collections.abc import Sequence
+from functools import partial
 from pathlib import Path
-
-from typing import Any
+from typing import TYPE_CHECKING, Any, Callable, Optional
 
 from . import _core, library
 from . import case as _case
@@ -45,6 +45,18 @@ from .io.documents import read_document, to_json
 from .io.inputs import profile_columns
 from .options import Override
 from .scenario import Scenario, load_scenario
+
+if TYPE_CHECKING:
+    from concurrent.futures import Future
+
+    import pandas as pd
+
+#: the values of one variant, one per axis
+Combo = tuple[Any, ...]
+#: the core batch's texts, their sources, its profiles and its variants
+BatchArgs = tuple[list[str], list[str], list[dict[str, bytes]], list[dict[str, Any]]]
+#: what the core's batch gives: per variant its error, its indicators (float64 rows), its plan's time
+BatchOut = tuple[list[Optional[str]], bytes, list[Optional[float]]]
 
 DEFAULT_INDICATORS = [
     "energy_pantograph_net_kwh",
@@ -67,12 +79,13 @@ DEFAULT_INDICATORS = [
 ]
 
 
-def load_sweep(path_or_dict) -> tuple[dict, str]:
+def load_sweep(path_or_dict: str | Path | dict[str, Any]) -> tuple[dict[str, Any], str]:
+    """A sweep file (or dict), checked: every problem of its structure and of its axes' paths."""
     if isinstance(path_or_dict, dict):
         doc, src = copy.deepcopy(path_or_dict), "<sweep dict>"
     else:
         doc, src = read_document(Path(path_or_dict)), str(path_or_dict)
-    issues = []
+    issues: list[tuple[str, str, str]] = []
     for k in doc:
         if k not in ("name", "description", "base", "axes", "combine", "indicators", "chunk"):
             issues.append((src, k, "unknown field (known: name, base, axes, combine, indicators, chunk)"))
@@ -102,7 +115,8 @@ def load_sweep(path_or_dict) -> tuple[dict, str]:
     return doc, src
 
 
-def axis_values(ax: dict, where: str) -> list:
+def axis_values(ax: dict[str, Any], where: str) -> list[Any]:
+    """The values of one axis: its list, its range or its seeded random samples."""
     if "values" in ax:
         return list(ax["values"])
     if "range" in ax:
@@ -122,7 +136,8 @@ def axis_values(ax: dict, where: str) -> list:
     return [float(x) for x in rng.uniform(float(r["low"]), float(r["high"]), int(r["n"]))]
 
 
-def expand(sweep: dict, src: str) -> tuple[list[str], list[tuple]]:
+def expand(sweep: dict[str, Any], src: str) -> tuple[list[str], list[Combo]]:
+    """The axes' paths and every variant's values (a grid, or the axes side by side)."""
     axes = sweep["axes"]
     names = [ax["path"] for ax in axes]
     values = [axis_values(ax, f"{src}: axes[{i}]") for i, ax in enumerate(axes)]
@@ -136,14 +151,14 @@ def expand(sweep: dict, src: str) -> tuple[list[str], list[tuple]]:
     return names, combos
 
 
-_PREPARED: dict[str, tuple[Scenario, list[str], list[tuple], list[Override]]] = {}
+_PREPARED: dict[str, tuple[Scenario, list[str], list[Combo], list[Override]]] = {}
 # the documents of a set of references, as texts with their sources, read once per process
 _DOCUMENTS: dict[str, dict[str, tuple[str, str] | None]] = {}
 _DOCUMENTS_MAX = 1_000
 _PROFILES: dict[str, dict[str, bytes]] = {}
 
 
-def _prepared(sweep: dict, src: str) -> tuple[Scenario, list[str], list[tuple], list[Override]]:
+def _prepared(sweep: dict[str, Any], src: str) -> tuple[Scenario, list[str], list[Combo], list[Override]]:
     """The base scenario, the expansion of a sweep, and the base's overrides as the core takes them
     (values as JSON text), once per process."""
     key = json.dumps(sweep, sort_keys=True, default=str)
@@ -174,7 +189,7 @@ def _documents(refs: dict[str, Any], own: Any) -> dict[str, tuple[str, str] | No
 
 
 def variant(
-    base: Scenario, base_overrides: list[Override], names: list[str], combo: tuple, where: str
+    base: Scenario, base_overrides: list[Override], names: list[str], combo: Combo, where: str
 ) -> dict[str, Any]:
     """One variant as the core's batch takes it: its documents (texts with their sources, a
     profile key) and its overrides (the base scenario's, then its axes', values as JSON text)."""
@@ -186,14 +201,16 @@ def variant(
     return {"docs": docs, "overrides": [*base_overrides, *((p, to_json(v), o) for p, v, o in kept)]}
 
 
-def run_chunk(chunk_id: int, sweep: dict, src: str, ids, indicators, threads: int = 1) -> dict:
+def run_chunk(
+    chunk_id: int, sweep: dict[str, Any], src: str, ids: list[int], indicators: list[str], threads: int = 1
+) -> dict[str, Any]:
     """Runs one chunk in the core: its table as columns, a row per variant (an error row with its
     message when it fails). The variants are described here, so that workers share that work too."""
     batch, failed = describe_chunk(sweep, src, ids)
     return chunk_table(chunk_id, ids, failed, _core.batch(*batch, list(indicators), threads), indicators)
 
 
-def describe_chunk(sweep: dict, src: str, ids: list[int]) -> tuple[tuple, dict[int, str]]:
+def describe_chunk(sweep: dict[str, Any], src: str, ids: list[int]) -> tuple[BatchArgs, dict[int, str]]:
     """The core's batch arguments for these variants (each distinct document once, as text with its
     source; each variant as references to them with the overrides its axes set), and the variants
     that failed here with their message."""
@@ -246,14 +263,17 @@ def describe_chunk(sweep: dict, src: str, ids: list[int]) -> tuple[tuple, dict[i
     return (texts, sources, profiles, variants), failed
 
 
-def chunk_table(chunk_id: int, ids, failed: dict, result, indicators) -> dict:
+def chunk_table(
+    chunk_id: int, ids: list[int], failed: dict[int, str], result: BatchOut, indicators: list[str]
+) -> dict[str, Any]:
     """A chunk's table as columns, from the core's result for the variants not in `failed`."""
     import numpy as np
 
-    errors, values, durations = result
-    values = np.frombuffer(values, dtype="<f8").reshape(len(errors), len(indicators))
+    errors, data, durations = result
+    values = np.frombuffer(data, dtype="<f8").reshape(len(errors), len(indicators))
     n = len(ids)
-    status, error = [], []
+    status: list[str] = []
+    error: list[str] = []
     table = np.full((n, len(indicators)), np.nan)
     plan = np.full(n, np.nan)
     k = 0
@@ -269,7 +289,7 @@ def chunk_table(chunk_id: int, ids, failed: dict, result, indicators) -> dict:
         if durations[k] is not None:
             plan[row] = durations[k]
         k += 1
-    cols = {"variant": list(ids), "chunk": [chunk_id] * n, "status": status, "error": error}
+    cols: dict[str, Any] = {"variant": list(ids), "chunk": [chunk_id] * n, "status": status, "error": error}
     for j, name in enumerate(indicators):
         cols[name] = table[:, j]
     if any(d is not None for d in durations):
@@ -277,7 +297,9 @@ def chunk_table(chunk_id: int, ids, failed: dict, result, indicators) -> dict:
     return cols
 
 
-def _write_part(out: Path, chunk_id: int, columns: dict, names, combos_by_id) -> None:
+def _write_part(
+    out: Path, chunk_id: int, columns: dict[str, Any], names: list[str], combos_by_id: dict[int, Combo]
+) -> None:
     import pandas as pd
 
     df = pd.DataFrame(columns)
@@ -286,21 +308,21 @@ def _write_part(out: Path, chunk_id: int, columns: dict, names, combos_by_id) ->
     atomic(out / "parts" / f"part-{chunk_id:06d}.parquet", lambda p: df.to_parquet(p, index=False))
 
 
-def _plain(v):
+def _plain(v: Any) -> Any:
     return v if isinstance(v, (int, float, str, bool)) or v is None else json.dumps(v)
 
 
 def run_sweep(
-    sweep,
-    out_dir,
+    sweep: str | Path | dict[str, Any],
+    out_dir: str | Path,
     workers: int = 2,
     scheduler: str | None = None,
     in_process: bool = False,
     resume: bool = False,
     chunk: int | None = None,
-    progress=None,
-    on_chunk=None,
-):
+    progress: Callable[[str], None] | None = None,
+    on_chunk: Callable[..., None] | None = None,
+) -> pd.DataFrame:
     """Runs a sweep into ``out_dir`` and returns the results table (a row per variant, in order).
 
     ``in_process``: in this process, `workers` threads; else on Dask: the cluster at ``scheduler``, or
@@ -325,7 +347,7 @@ def run_sweep(
     t0 = time.perf_counter()
     finished = 0
 
-    def report(n):
+    def report(n: int) -> None:
         nonlocal finished
         finished += n
         el = time.perf_counter() - t0
@@ -340,26 +362,28 @@ def run_sweep(
         # are written in order, by this thread only
         from concurrent.futures import ThreadPoolExecutor
 
-        def finish(c, failed, fut):
+        def finish(c: int, failed: dict[int, str], fut: Future[BatchOut]) -> None:
             _write_part(out, c, chunk_table(c, chunks[c], failed, fut.result(), indicators), names, combos_by_id)
             report(len(chunks[c]))
             if on_chunk:
                 on_chunk(c)
 
         with ThreadPoolExecutor(max_workers=1) as ex:
-            pending = None  # (chunk, its failed variants, the core's future)
+            pending: tuple[int, dict[int, str], Future[BatchOut]] | None = (
+                None  # chunk, failed variants, the core's run
+            )
             try:
                 for c in todo:
                     batch, failed = describe_chunk(doc, src, chunks[c])
-                    done, pending = (
+                    ready, pending = (
                         pending,
                         (c, failed, ex.submit(_core.batch, *batch, list(indicators), max(1, workers))),
                     )
-                    if done:
-                        finish(*done)
-                done, pending = pending, None
-                if done:
-                    finish(*done)
+                    if ready:
+                        finish(*ready)
+                ready, pending = pending, None
+                if ready:
+                    finish(*ready)
             finally:
                 if pending:
                     pending[2].cancel()
@@ -389,14 +413,21 @@ def run_sweep(
             client.close()
             if cluster is not None:
                 cluster.close()
-    table = pd.concat([pd.read_parquet(p) for p in sorted(parts.glob("part-*.parquet"))], ignore_index=True)
+    table: pd.DataFrame = pd.concat(
+        [pd.read_parquet(p) for p in sorted(parts.glob("part-*.parquet"))], ignore_index=True
+    )
     table = table.sort_values("variant", kind="stable").reset_index(drop=True)
     atomic(out / "results.parquet", lambda p: table.to_parquet(p, index=False))
     atomic(out / "results.csv", lambda p: table.to_csv(p, index=False))
     return table
 
 
-def plot_sweep(table, names, out_dir, indicators=("energy_pantograph_net_kwh", "wh_per_km")) -> list[Path]:
+def plot_sweep(
+    table: pd.DataFrame,
+    names: list[str],
+    out_dir: str | Path,
+    indicators: Sequence[str] = ("energy_pantograph_net_kwh", "wh_per_km"),
+) -> list[Path]:
     """One PNG per numeric axis: the indicators against it (other axes as separate points)."""
     import matplotlib
 
@@ -404,7 +435,7 @@ def plot_sweep(table, names, out_dir, indicators=("energy_pantograph_net_kwh", "
     import matplotlib.pyplot as plt
     import pandas as pd
 
-    files = []
+    files: list[Path] = []
     ok = table[table["status"] == "ok"]
     for name in names:
         x = pd.to_numeric(ok[name], errors="coerce")
@@ -418,6 +449,6 @@ def plot_sweep(table, names, out_dir, indicators=("energy_pantograph_net_kwh", "
             ax.grid(alpha=0.3)
         fig.tight_layout()
         safe = re.sub(r"[^A-Za-z0-9_.-]", "_", name)
-        files.append(atomic(Path(out_dir) / f"sweep_{safe}.png", lambda p: fig.savefig(p, format="png")))
+        files.append(atomic(Path(out_dir) / f"sweep_{safe}.png", partial(fig.savefig, format="png")))
         plt.close(fig)
     return files

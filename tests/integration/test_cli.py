@@ -1,10 +1,8 @@
 """The railwatt command as a user runs it."""
 
 import json
-import os
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 
@@ -125,9 +123,9 @@ def test_invalid_train_gives_one_line_naming_file_and_field(tmp_path, case):
     f = _bad_train(tmp_path, mutate)
     r = railwatt("simulate", "--train", str(f))
     assert r.returncode == 2, (r.stdout, r.stderr)
-    lines = [l for l in r.stderr.splitlines() if l.startswith("railwatt: error:")]
+    lines = [ln for ln in r.stderr.splitlines() if ln.startswith("railwatt: error:")]
     assert lines, r.stderr
-    assert any(str(f) in l and expected in l for l in lines), r.stderr
+    assert any(str(f) in ln and expected in ln for ln in lines), r.stderr
     assert "Traceback" not in r.stderr
 
 

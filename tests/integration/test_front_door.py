@@ -213,3 +213,17 @@ def test_validate_names_five_problems_of_five_kinds_at_once(tmp_path):
         f"{f}: vehicle.adhesion.traction_mu: 3 is outside [0, 1]",
     ], lines
     assert "5 problems" in r.stderr
+
+
+def test_the_readme_lists_every_option_once():
+    from pathlib import Path
+
+    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text()
+    rows = [ln for ln in readme.splitlines() if ln.startswith("| `")]
+    assert sorted(ln.split("`")[1] for ln in rows) == sorted(options.catalogue()), "README table and core disagree"
+    for ln in rows:
+        opt = options.catalogue()[ln.split("`")[1]]
+        part = opt.path.split(".")[0]
+        assert f"`{opt.path}`" in ln, ln
+        cells = [c.strip() for c in ln.split("|")[3:6]]
+        assert cells == ["x" if part in COMMANDS[c] else "" for c in ("simulate", "plan", "run")], ln

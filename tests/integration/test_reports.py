@@ -8,12 +8,10 @@ import subprocess
 import sys
 import time
 import zipfile
-from pathlib import Path
 
 import pandas as pd
 import pytest
 
-import railwatt
 from railwatt.report import energy_flows, section_table, summary_table, write_outputs
 from railwatt.scenario import load_scenario, run_scenario
 
@@ -130,7 +128,7 @@ def test_html_report_renders_in_headless_chromium(default_outputs, tmp_path):
         text=True,
         timeout=120,
     )
-    console = [l for l in r.stderr.splitlines() if ":CONSOLE" in l]
+    console = [ln for ln in r.stderr.splitlines() if ":CONSOLE" in ln]
     assert not console, console
     assert shot.exists() and shot.stat().st_size > 20_000
 

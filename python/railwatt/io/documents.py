@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import math
 from pathlib import Path
+from typing import Any
 
 import yaml
 
@@ -14,7 +15,7 @@ from ..errors import SpecError
 _LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 
-def read_document(path) -> dict:
+def read_document(path: str | Path) -> dict[str, Any]:
     """Reads a YAML or JSON mapping; refuses non-finite numbers (NaN, inf) with their field path."""
     path = Path(path)
     try:
@@ -39,11 +40,11 @@ def read_document(path) -> dict:
     return data
 
 
-def check_finite(data, file: str, path: str = "") -> None:
+def check_finite(data: Any, file: str, path: str = "") -> None:
     """Raises a SpecError listing every NaN or infinite number in a nested document."""
-    bad = []
+    bad: list[tuple[str, str, str]] = []
 
-    def walk(x, p):
+    def walk(x: Any, p: str) -> None:
         if isinstance(x, float) and not math.isfinite(x):
             bad.append((file, p, f"{x} is not a finite number"))
         elif isinstance(x, dict):
@@ -58,5 +59,6 @@ def check_finite(data, file: str, path: str = "") -> None:
         raise SpecError(bad)
 
 
-def to_json(data) -> str:
+def to_json(data: Any) -> str:
+    """JSON text as the core takes it (no NaN or infinity)."""
     return json.dumps(data, allow_nan=False)

@@ -4,9 +4,10 @@ Each is returned with its source (the file, or what it was given as), for messag
 from __future__ import annotations
 
 import copy
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 import numpy as np
 
@@ -114,9 +115,10 @@ def profile_columns(profile: Mapping[str, Any], source: str = "profile") -> dict
 def _document(kind: str, value: Any, default: str | None, what: str) -> Loaded:
     if isinstance(value, Mapping):
         return _given(value, what)
-    if value is None and default is None:
+    name = value if value is not None else default
+    if name is None:
         raise SpecError([(what, "", f"no {what} given")])
-    path = library.resolve(kind, value if value is not None else default)
+    path = library.resolve(kind, name)
     return Loaded(read_document(path), str(path))
 
 

@@ -3,6 +3,11 @@ optionally ``position_m``, ``gradient_permille``, ``curve_radius_m``, ``tunnel``
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    import pandas as pd
+
 from pathlib import Path
 
 import numpy as np
@@ -14,7 +19,7 @@ FLAGS = ("tunnel", "neutral_section", "electrified")
 KNOWN = NUMERIC + FLAGS
 
 
-def read_profile(path) -> dict:
+def read_profile(path: str | Path) -> dict[str, np.ndarray]:
     """Reads a profile file into the profile spec (a dict of numpy arrays, speeds in m/s)."""
     import pandas as pd
 
@@ -32,7 +37,8 @@ def read_profile(path) -> dict:
     return profile_from_table(df, f)
 
 
-def profile_from_table(df, file: str) -> dict:
+def profile_from_table(df: pd.DataFrame, file: str) -> dict[str, np.ndarray]:
+    """The columns of a profile table, checked, speeds in m/s."""
     import pandas as pd
 
     df = df.rename(columns=lambda c: str(c).strip())

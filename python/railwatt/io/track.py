@@ -2,6 +2,11 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    import pandas as pd
+
 import math
 from pathlib import Path
 
@@ -25,7 +30,7 @@ COLUMNS = (
 NUMERIC = COLUMNS[1:9]
 
 
-def read_track(path) -> dict:
+def read_track(path: str | Path) -> dict[str, Any]:
     """A track spec ``{name, source, rows: [...]}``; empty cells are absent values."""
     path = Path(path)
     f = str(path)
@@ -48,7 +53,8 @@ def read_track(path) -> dict:
     return {"name": path.stem, "source": f, "rows": rows_from_table(df, f)}
 
 
-def rows_from_table(df, file: str) -> list:
+def rows_from_table(df: pd.DataFrame, file: str) -> list[dict[str, Any]]:
+    """The rows of a track table as the core takes them; every bad cell named by its row."""
     df = df.rename(columns=lambda c: str(c).strip())
     issues = [
         (file, c, f"unknown column (the columns of the manual's Table 1 are: {', '.join(COLUMNS)})")
@@ -60,10 +66,11 @@ def rows_from_table(df, file: str) -> list:
             issues.append((file, c, "missing column"))
     if issues:
         raise SpecError(issues)
-    rows = []
+    rows: list[dict[str, Any]] = []
     for i, rec in enumerate(df.to_dict("records")):
-        row = {}
-        for c, raw in rec.items():
+        row: dict[str, Any] = {}
+        for key, raw in rec.items():
+            c = str(key)
             if (
                 raw is None
                 or (isinstance(raw, float) and math.isnan(raw))
@@ -83,9 +90,8 @@ def rows_from_table(df, file: str) -> list:
                     continue
                 row[c] = v
             else:  # flags; the core checks their values
-                row[c] = raw if not isinstance(raw, str) else raw.strip()
-                if isinstance(row[c], float) and row[c].is_integer():
-                    row[c] = int(row[c])
+                flag: Any = raw if not isinstance(raw, str) else raw.strip()
+                row[c] = int(flag) if isinstance(flag, float) and flag.is_integer() else flag
         rows.append(row)
     if issues:
         raise SpecError(issues)

@@ -6,17 +6,18 @@ with a field per row: name in column A, value in column B). Errors name the shee
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 from ..errors import SpecError
 
 
-def _cell(ws, r, c):
+def _cell(ws: Any, r: int, c: int) -> str:
     from openpyxl.utils import get_column_letter
 
     return f"{ws.title}!{get_column_letter(c)}{r}"
 
 
-def _open(path, sheet):
+def _open(path: str | Path, sheet: str) -> Any:
     import openpyxl
 
     path = Path(path)
@@ -31,11 +32,11 @@ def _open(path, sheet):
     return wb[sheet]
 
 
-def _num(v):
+def _num(v: Any) -> bool:
     return isinstance(v, (int, float)) and not isinstance(v, bool)
 
 
-def read_efficiency_map(path, sheet: str = "efficiencymap") -> dict:
+def read_efficiency_map(path: str | Path, sheet: str = "efficiencymap") -> dict[str, Any]:
     """The efficiency map of a sheet as a spec ``{power_pu, speed_pu, values}``: the first row with
     numbers from column B on holds the speeds, the rows below with a number in column A the powers
     and, to their right, the efficiencies. Percentages (values above 1.5) are converted."""
@@ -52,7 +53,9 @@ def read_efficiency_map(path, sheet: str = "efficiencymap") -> dict:
         raise SpecError([(f, sheet, "no row of speeds found (numbers from column B on)")])
     speeds = [v for v in rows[head - 1][1:] if v is not None]
     n = len(speeds)
-    powers, values, issues = [], [], []
+    powers: list[float] = []
+    values: list[list[float]] = []
+    issues: list[tuple[str, str, str]] = []
     for r in range(head + 1, len(rows) + 1):
         row = rows[r - 1]
         if row[0] is None and all(v is None for v in row[1 : n + 1]):
@@ -61,19 +64,22 @@ def read_efficiency_map(path, sheet: str = "efficiencymap") -> dict:
             issues.append((f, _cell(ws, r, 1), f"{row[0]!r} is not a number (the power of this row)"))
             continue
         powers.append(float(row[0]))
-        line = []
+        line: list[float] = []
         for c in range(2, n + 2):
             v = row[c - 1] if c - 1 < len(row) else None
             if not _num(v):
                 issues.append((f, _cell(ws, r, c), f"{v!r} is not a number (an efficiency)"))
                 v = float("nan")
-            line.append(float(v))
+            line.append(float(v))  # type: ignore[arg-type]  # a number: checked above
         values.append(line)
     if not powers:
         issues.append((f, _cell(ws, head + 1, 1), "no rows of powers and efficiencies below the speeds"))
     if issues:
         raise SpecError(issues)
-    scale = lambda xs: [x / 100.0 for x in xs] if max(xs) > 1.5 else [float(x) for x in xs]
+
+    def scale(xs: list[float]) -> list[float]:
+        return [x / 100.0 for x in xs] if max(xs) > 1.5 else [float(x) for x in xs]
+
     flat = [v for line in values for v in line]
     eta_scale = 100.0 if max(flat) > 1.5 else 1.0
     return {
@@ -90,7 +96,7 @@ SCENARIO_SHEETS = {
 }
 
 
-def read_scenario_workbook(path) -> dict:
+def read_scenario_workbook(path: str | Path) -> dict[str, Any]:
     """A scenario from a workbook with the manual's sheets; a list value (signals, formats) is given
     comma-separated."""
     import openpyxl

@@ -23,7 +23,7 @@ ENTRY_POINT_GROUP = "railwatt.library"
 
 
 @functools.lru_cache(maxsize=1)
-def _plugin_roots() -> tuple:
+def _plugin_roots() -> tuple[Path, ...]:
     out = []
     try:
         from importlib.metadata import entry_points
@@ -54,10 +54,10 @@ DEFAULT_TOPOLOGY = "T01"
 DEFAULT_TRACK = "regional_140"
 
 
-def items(kind: str) -> dict:
+def items(kind: str) -> dict[str, Path]:
     """Library items of a kind (``trains``, ``topologies``, ``tracks``, ``profiles``, ``scenarios``)
     by name; the embedded library wins over a plugin's item of the same name."""
-    found = {}
+    found: dict[str, Path] = {}
     for root in roots():
         folder = root / kind
         if folder.is_dir():
@@ -71,7 +71,7 @@ def names(kind: str) -> list[str]:
     return sorted(items(kind))
 
 
-def resolve(kind: str, name_or_path) -> Path:
+def resolve(kind: str, name_or_path: str | Path) -> Path:
     """The file of a library item, or the user's own file."""
     s = str(name_or_path)
     p = Path(s).expanduser()

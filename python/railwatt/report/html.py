@@ -2,12 +2,19 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+    from ..results import PlanResult, SimulationResult
+
 import html as _html
 
 from .tables import energy_flows
 
 
-def _limit_trace(track):
+def _limit_trace(track: dict[str, Any] | None) -> tuple[list[float], list[float]]:
     rows = (track or {}).get("rows") or []
     xs, ys = [], []
     for a, b in zip(rows, rows[1:]):
@@ -16,7 +23,7 @@ def _limit_trace(track):
     return xs, ys
 
 
-def figures(result, plan=None):
+def figures(result: SimulationResult, plan: PlanResult | None = None) -> list[tuple[str, Any]]:
     import plotly.graph_objects as go
 
     ts = result.timeseries
@@ -76,7 +83,7 @@ def figures(result, plan=None):
     return figs
 
 
-def write_html(path, result, plan, sections) -> None:
+def write_html(path: str, result: SimulationResult, plan: PlanResult | None, sections: pd.DataFrame) -> None:
     s = result.summary
     parts = []
     for i, (name, fig) in enumerate(figures(result, plan)):

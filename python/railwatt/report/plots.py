@@ -2,8 +2,13 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Callable
 
-def write_pngs(result, plan=None):
+if TYPE_CHECKING:
+    from ..results import PlanResult, SimulationResult
+
+
+def write_pngs(result: SimulationResult, plan: PlanResult | None = None) -> list[tuple[str, Callable[[str], None]]]:
     """(file name, writer) pairs; each writer draws to the path it is given."""
     import matplotlib
 
@@ -12,7 +17,7 @@ def write_pngs(result, plan=None):
 
     ts = result.timeseries
 
-    def speed(path):
+    def speed(path: str) -> None:
         fig, ax = plt.subplots(figsize=(10, 4), dpi=150)
         ax.plot(ts["position_m"] / 1e3, ts["speed_kmh"], lw=1)
         ax.set_xlabel("position [km]")
@@ -22,7 +27,7 @@ def write_pngs(result, plan=None):
         fig.savefig(path, format="png")
         plt.close(fig)
 
-    def power(path):
+    def power(path: str) -> None:
         fig, ax = plt.subplots(figsize=(10, 4), dpi=150)
         for c, name in (("pantograph_kw", "pantograph"), ("power_wheel_kw", "wheel"), ("auxiliary_kw", "auxiliaries")):
             ax.step(ts["time_s"], ts[c], where="post", lw=0.8, label=name)

@@ -7,30 +7,37 @@ totals are the sums of the section rows.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from ..results import PlanResult, SimulationResult
+
 import numpy as np
 import pandas as pd
 
 KWH = 1.0 / 3600.0
 
 
-def _energy(ts, col, sign=None):
-    p = ts[col].to_numpy()
+def _energy(ts: pd.DataFrame, col: str, sign: str | None = None) -> np.ndarray:
+    """Energy of every step, kWh: of the power, of its positive part (``+``) or of its negative part (``-``)."""
+    p = ts[col].to_numpy(dtype=float)
     if sign == "+":
         p = np.where(p > 0, p, 0.0)
     elif sign == "-":
         p = np.where(p < 0, -p, 0.0)
-    return p * ts["duration_s"].to_numpy() * KWH
+    return np.asarray(p * ts["duration_s"].to_numpy(dtype=float) * KWH, dtype=float)
 
 
-def section_ids(ts) -> np.ndarray:
+def section_ids(ts: pd.DataFrame) -> np.ndarray:
     """Section index of every step."""
     moving = (ts["speed_start_kmh"].to_numpy() > 0) | (ts["speed_end_kmh"].to_numpy() > 0)
     prev = np.concatenate(([False], moving[:-1]))
     departures = moving & ~prev
-    return np.clip(np.cumsum(departures) - 1, 0, None)
+    return np.asarray(np.clip(np.cumsum(departures) - 1, 0, None))
 
 
-def per_step_energies(ts, storage_ids=()) -> pd.DataFrame:
+def per_step_energies(ts: pd.DataFrame, storage_ids: Sequence[str] = ()) -> pd.DataFrame:
     """Energies of every step, kWh (the columns the Sections table sums)."""
     e = {
         "distance_km": ts["distance_m"].to_numpy() / 1e3,
@@ -52,12 +59,13 @@ def per_step_energies(ts, storage_ids=()) -> pd.DataFrame:
         e[f"loss_{c[: -len('_loss_kw')]}_kwh"] = _energy(ts, c)
     storage = [f"{i}_power_kw" for i in storage_ids]
     if storage:
-        e["energy_storage_charged_kwh"] = sum(_energy(ts, c, "+") for c in storage)
-        e["energy_storage_discharged_kwh"] = sum(_energy(ts, c, "-") for c in storage)
-    return pd.DataFrame(e)
+        e["energy_storage_charged_kwh"] = sum((_energy(ts, c, "+") for c in storage), np.zeros(len(ts)))
+        e["energy_storage_discharged_kwh"] = sum((_energy(ts, c, "-") for c in storage), np.zeros(len(ts)))
+    out: pd.DataFrame = pd.DataFrame(e)
+    return out
 
 
-def section_table(result, plan=None) -> pd.DataFrame:
+def section_table(result: SimulationResult, plan: PlanResult | None = None) -> pd.DataFrame:
     """One row per station-to-station section, and indicators; with a plan, the station names and
     the scheduled against achieved running times."""
     ts = result.timeseries
@@ -82,10 +90,11 @@ def section_table(result, plan=None) -> pd.DataFrame:
         rows["deviation_s"] = rows["achieved_s"] - rows["scheduled_s"]
         rows["mode"] = s["mode"].to_numpy()
         rows["section"] = [f"{a} - {b}" for a, b in zip(s["from"], s["to"])]
-    return rows.reset_index(drop=True)
+    table: pd.DataFrame = rows.reset_index(drop=True)
+    return table
 
 
-def energy_flows(summary: dict) -> list[tuple[str, str, float]]:
+def energy_flows(summary: dict[str, Any]) -> list[tuple[str, str, float]]:
     """The energy flows (source, target, kWh) from the catenary and the braking wheel, through the
     chain, to the wheel, the losses of every block, the auxiliaries, the rheostat, the storage and
     back to the catenary. Inflows equal outflows; catenary in minus back to the catenary is the net
@@ -107,12 +116,12 @@ def energy_flows(summary: dict) -> list[tuple[str, str, float]]:
     return [f for f in flows if f[2] > 0]
 
 
-def summary_table(result, plan=None) -> pd.DataFrame:
+def summary_table(result: SimulationResult, plan: PlanResult | None = None) -> pd.DataFrame:
     """The Summary sheet: quantity, value, unit."""
     s = result.summary
     rows = []
 
-    def add(name, value, unit=""):
+    def add(name: str, value: Any, unit: str = "") -> None:
         rows.append((name, value, unit))
 
     add("train", s["train"])
@@ -156,4 +165,5 @@ def summary_table(result, plan=None) -> pd.DataFrame:
     )
     add("energy balance residual (pantograph)", s["energy_balance_residual"], "")
     add("energy balance residual (vehicle)", s["vehicle_balance_residual"], "")
-    return pd.DataFrame(rows, columns=["quantity", "value", "unit"])
+    table: pd.DataFrame = pd.DataFrame(rows, columns=["quantity", "value", "unit"])
+    return table

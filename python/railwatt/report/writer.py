@@ -5,9 +5,9 @@ file where a good one was, nor a partial file that looks complete."""
 from __future__ import annotations
 
 import json
+from collections.abc import Sequence
 from pathlib import Path
-
-from typing import TYPE_CHECKING, Callable, Sequence
+from typing import TYPE_CHECKING, Callable
 
 from ..errors import SpecError
 from ..io.atomic import atomic
@@ -46,27 +46,32 @@ def write_outputs(
         "track_or_profile": result.inputs.sources.get("profile"),
         "options": result.inputs.options,
     }
+    standard = scenario.output.get("standard_output") if scenario else None
+
+    def summary_json(p: str) -> None:
+        doc = dict(result.summary)
+        if plan is not None:
+            doc["plan"] = plan.summary
+        doc["sections"] = json.loads(sections.to_json(orient="records"))
+        Path(p).write_text(json.dumps(doc, indent=2))
+
+    def workbook(p: str) -> None:
+        from .xlsx import write_workbook
+
+        write_workbook(p, result, plan, summary, sections, inputs, standard)
+
     written = []
     for fmt in formats:
         say(f"writing {fmt}")
         if fmt == "json":
-            doc = dict(result.summary)
-            if plan is not None:
-                doc["plan"] = plan.summary
-            doc["sections"] = json.loads(sections.to_json(orient="records"))
-            written.append(atomic(out / "summary.json", lambda p: Path(p).write_text(json.dumps(doc, indent=2))))
+            written.append(atomic(out / "summary.json", summary_json))
         elif fmt == "csv":
             written.append(atomic(out / "timeseries.csv", lambda p: result.timeseries.to_csv(p, index=False)))
             written.append(atomic(out / "sections.csv", lambda p: sections.to_csv(p, index=False)))
         elif fmt == "parquet":
             written.append(atomic(out / "timeseries.parquet", lambda p: result.timeseries.to_parquet(p, index=False)))
         elif fmt == "xlsx":
-            from .xlsx import write_workbook
-
-            std = scenario.output.get("standard_output") if scenario else None
-            written.append(
-                atomic(out / "results.xlsx", lambda p: write_workbook(p, result, plan, summary, sections, inputs, std))
-            )
+            written.append(atomic(out / "results.xlsx", workbook))
         elif fmt == "html":
             from .html import write_html
 

@@ -3,6 +3,14 @@ over time and over position, Additional_Outputs, Inputs."""
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+    from ..results import PlanResult, SimulationResult
+
 import json
 
 import yaml
@@ -22,7 +30,15 @@ DEFAULT_STANDARD = [
 ]
 
 
-def write_workbook(path, result, plan, summary, sections, inputs, standard=None) -> None:
+def write_workbook(
+    path: str,
+    result: SimulationResult,
+    plan: PlanResult | None,
+    summary: pd.DataFrame,
+    sections: pd.DataFrame,
+    inputs: dict[str, Any],
+    standard: list[str] | None = None,
+) -> None:
     import xlsxwriter
 
     ts = result.timeseries
@@ -52,7 +68,7 @@ def write_workbook(path, result, plan, summary, sections, inputs, standard=None)
         ws.write_row(i, 0, list(row))
     ws.set_column(0, 0, 28)
 
-    def table(name, cols):
+    def table(name: str, cols: list[str]) -> Any:
         sheet = wb.add_worksheet(name)
         sheet.write_row(0, 0, cols, bold)
         for j, c in enumerate(cols):
@@ -64,7 +80,7 @@ def write_workbook(path, result, plan, summary, sections, inputs, standard=None)
     n = len(ts)
     col = {c: j for j, c in enumerate(std)}
 
-    def chart(title, x, ys, x_title, anchor):
+    def chart(title: str, x: str, ys: Sequence[str], x_title: str, anchor: tuple[int, int]) -> None:
         ch = wb.add_chart({"type": "scatter", "subtype": "straight"})
         for y in ys:
             ch.add_series(

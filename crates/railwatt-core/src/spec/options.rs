@@ -103,9 +103,10 @@ pub enum StoragePriority {
 #[derive(Debug, Clone, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct StorageControl {
-    /// Shares of the auxiliary and of the traction demand the storage covers under a catenary.
+    /// Share of the auxiliary demand the storage covers under a catenary (0-1).
     #[serde(default = "one")]
     pub a_split: f64,
+    /// Share of the traction demand the storage covers under a catenary (0-1).
     #[serde(default = "one")]
     pub t_split: f64,
     /// Which storage serves and charges first when both are fitted.
@@ -132,6 +133,7 @@ impl Default for StorageControl {
 #[derive(Debug, Clone, Serialize, Deserialize, Default, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SimulationOptions {
+    /// Season of the auxiliary loads (heating, ventilation, air conditioning).
     #[serde(default)]
     pub season: Season,
     #[serde(default)]
@@ -142,6 +144,7 @@ pub struct SimulationOptions {
     /// Choose the number of active groups and the split between them for the least losses.
     #[serde(default)]
     pub load_distribution: bool,
+    /// Which storage the chain carries: auto (what the train has), none, battery, dlc or both.
     #[serde(default)]
     pub storage: StorageChoice,
     #[serde(default)]

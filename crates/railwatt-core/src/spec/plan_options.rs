@@ -48,6 +48,7 @@ impl Mode {
 #[derive(Debug, Clone, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PlanOptions {
+    /// Trajectory mode: all-out, reduced-speed, coasting or energy-optimal.
     #[serde(default)]
     pub mode: Mode,
     /// Longest step of the space grid, m.
@@ -56,9 +57,10 @@ pub struct PlanOptions {
     /// Timetable fit: achieved running time within this of the scheduled one, s.
     #[serde(default = "default_tol")]
     pub tolerance_s: f64,
-    /// Comfort limits; default: the train's `vehicle.comfort`.
+    /// Comfort limit of the acceleration, m/s2; default: the train's `vehicle.comfort`.
     #[serde(default)]
     pub max_acceleration_mps2: Option<f64>,
+    /// Comfort limit of the deceleration, m/s2; default: the train's `vehicle.comfort`.
     #[serde(default)]
     pub max_deceleration_mps2: Option<f64>,
     /// While coasting, traction holds this fraction of the desired speed rather than let the train

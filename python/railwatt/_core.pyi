@@ -1,0 +1,57 @@
+"""The Rust core (railwatt-core through thin PyO3 bindings): JSON text and float64 bytes in and out."""
+
+from typing import Optional
+
+__all__ = [
+    "SimulationError",
+    "SpecError",
+    "__version__",
+    "batch",
+    "option_schemas",
+    "override_target",
+    "plan_case",
+    "run_case",
+    "validate",
+    "validate_case",
+]
+
+__version__: str
+
+class SpecError(ValueError):
+    """An input is invalid; ``args[1]`` lists (document, path, message)."""
+
+class SimulationError(RuntimeError):
+    """A valid input could not be simulated."""
+
+#: a table: column names and one block of little-endian float64, column after column
+_Table = tuple[list[str], bytes]
+
+def run_case(
+    case: str, profile: Optional[dict[str, bytes]] = None
+) -> tuple[Optional[_Table], Optional[str], list[str], bytes, str, str]:
+    """run_case(case_json, profile=None) -> (steps, plan_summary_json, names, data, summary_json, used_json)"""
+
+def plan_case(case: str, sample_s: Optional[float] = None) -> tuple[_Table, Optional[_Table], str, list[str]]:
+    """plan_case(case_json, sample_s=None) -> (steps, samples, summary_json, warnings)"""
+
+def validate_case(case: str, profile: Optional[dict[str, bytes]] = None) -> list[tuple[str, str, str]]:
+    """validate_case(case_json, profile=None) -> [(document, path, message)]"""
+
+def validate(kind: str, json: str, train: Optional[str] = None) -> list[tuple[str, str, str]]:
+    """validate(kind, json, train_json=None) -> [(document, path, message)]"""
+
+def option_schemas() -> str:
+    """The JSON schemas of the simulation options (``options``) and of the planner options (``plan_options``)."""
+
+def override_target(path: str) -> tuple[str, str]:
+    """What an override path changes: (document, path within it)."""
+
+def batch(
+    texts: list[str],
+    sources: list[str],
+    profiles: list[dict[str, bytes]],
+    variants: list[dict[str, object]],
+    indicators: list[str],
+    threads: int,
+) -> tuple[list[Optional[str]], bytes, list[Optional[float]]]:
+    """batch(texts, sources, profiles, variants, indicators, threads) -> (errors, values, plan_durations)"""
