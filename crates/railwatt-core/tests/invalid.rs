@@ -38,21 +38,21 @@ fn the_valid_documents_are_accepted() {
 fn missing_field() {
     let (mut t, g, p) = default_docs();
     t["vehicle"].as_object_mut().unwrap().remove("mass_t");
-    expect(&t, &g, &p, "train", "vehicle", "missing field `mass_t`");
+    expect(&t, &g, &p, "train", "vehicle.mass_t", "required field 'mass_t' is missing");
 }
 
 #[test]
 fn wrong_type() {
     let (mut t, g, p) = default_docs();
     t["vehicle"]["mass_t"] = json!("heavy");
-    expect(&t, &g, &p, "train", "vehicle.mass_t", "invalid type");
+    expect(&t, &g, &p, "train", "vehicle.mass_t", "'heavy' is not a number");
 }
 
 #[test]
 fn unknown_field_is_a_typo() {
     let (mut t, g, p) = default_docs();
     t["vehicle"]["mass_tonnes"] = json!(100.0);
-    expect(&t, &g, &p, "train", "vehicle.mass_tonnes", "unknown field `mass_tonnes`");
+    expect(&t, &g, &p, "train", "vehicle.mass_tonnes", "unknown key 'mass_tonnes' (known: mass_t,");
 }
 
 #[test]
@@ -201,13 +201,13 @@ fn every_problem_in_a_train_is_listed() {
 fn wrong_type_deep_inside_a_component_keeps_its_path() {
     let (mut t, g, p) = default_docs();
     t["components"]["motor"]["efficiency"]["values"][2][1] = json!("x");
-    expect(&t, &g, &p, "train", "components.motor.efficiency.values[2][1]", "invalid type");
+    expect(&t, &g, &p, "train", "components.motor.efficiency.values[2][1]", "'x' is not a number");
     let (mut t, g, p) = default_docs();
     t["components"]["motor"]["p_max_kw"] = json!("lots");
-    expect(&t, &g, &p, "train", "components.motor.p_max_kw", "invalid type");
+    expect(&t, &g, &p, "train", "components.motor.p_max_kw", "'lots' is not a number");
     let (mut t, g, p) = default_docs();
     t["vehicle"]["resistance"]["c2_kn_per_kmh2"] = json!(null);
-    expect(&t, &g, &p, "train", "vehicle.resistance.c2_kn_per_kmh2", "invalid type");
+    expect(&t, &g, &p, "train", "vehicle.resistance.c2_kn_per_kmh2", "an empty value is not a number");
 }
 
 #[test]

@@ -4,6 +4,7 @@
 mod solve;
 mod topology;
 
+pub use crate::spec::topology::NodeKind;
 pub use solve::State;
 pub use topology::{compile, configure_traction, specialise, storage_order};
 
@@ -31,7 +32,7 @@ pub enum NodeModel {
 #[derive(Debug, Clone)]
 pub struct Node {
     pub id: String,
-    pub kind: &'static str,
+    pub kind: NodeKind,
     pub parent: Option<usize>,
     pub children: Vec<usize>,
     pub model: NodeModel,

@@ -6,20 +6,54 @@ use super::{Chain, Node, NodeModel, RheostatBranch};
 use crate::component::{self, Compiled};
 use crate::control::TractionGroups;
 use crate::error::{Error, Issues, Result};
-use crate::spec::topology::block_kinds;
-use crate::spec::topology::BlockSpec;
-use crate::spec::train::{ComponentSpec, TrainSpec};
+use crate::spec::topology::{block_kinds, BlockSpec, NodeKind};
+use crate::spec::train::{ComponentSpec, Supply, TrainSpec};
 use crate::spec::{AuxConnection, Season, SimulationOptions, StorageChoice, StoragePriority, TopologySpec};
 use std::collections::HashMap;
 
-fn static_kind(k: &str) -> Option<&'static str> {
-    block_kinds().find(|x| *x == k)
+/// Compiles `topology` with the data of `train` (validated by the caller) for `season`: the
+/// structure is checked, each block's data resolved, and the evaluation order fixed.
+pub fn compile(train: &TrainSpec, topology: &TopologySpec, season: Season) -> Result<Chain> {
+    let tree = structure(&topology.blocks, train.infrastructure.supply)?;
+    let data = resolve_blocks(train, &topology.blocks, &tree, season)?;
+    Ok(order(train, topology, tree, data))
 }
 
-/// Compiles `topology` with the data of `train` (validated by the caller) for `season`.
-pub fn compile(train: &TrainSpec, topology: &TopologySpec, season: Season) -> Result<Chain> {
+/// The tree of a topology, checked: each block's kind, parent and children, the nodes the chain
+/// is built around, and the rheostat and storage branches (each with its converter, if any).
+struct Tree {
+    kinds: Vec<NodeKind>,
+    parent: Vec<Option<usize>>,
+    children: Vec<Vec<usize>>,
+    gearbox: usize,
+    motor: usize,
+    dc_link: usize,
+    pantograph: usize,
+    rheostat: Option<(usize, Option<usize>)>,
+    storage_branches: Vec<(usize, Option<usize>)>,
+}
+
+impl Tree {
+    /// Whether `a` is above `i` (toward the pantograph).
+    fn is_ancestor(&self, a: usize, i: usize) -> bool {
+        Tree::is_ancestor_in(&self.parent, a, i)
+    }
+
+    fn is_ancestor_in(parent: &[Option<usize>], a: usize, mut i: usize) -> bool {
+        while let Some(p) = parent[i] {
+            if p == a {
+                return true;
+            }
+            i = p;
+        }
+        false
+    }
+}
+
+/// The structure checks: ids and kinds, parents, one of each of the nodes every chain has, no
+/// cycle, the rules of each kind, the branches, and the supply against the topology.
+fn structure(blocks: &[BlockSpec], supply: Supply) -> Result<Tree> {
     let mut is = Issues::new("topology");
-    let blocks = &topology.blocks;
     if blocks.is_empty() {
         is.push("blocks", "the topology has no blocks");
         return Err(Error::Spec(is.list));
@@ -27,7 +61,7 @@ pub fn compile(train: &TrainSpec, topology: &TopologySpec, season: Season) -> Re
 
     // ids and kinds
     let mut index: HashMap<&str, usize> = HashMap::new();
-    let mut kinds: Vec<&'static str> = Vec::with_capacity(blocks.len());
+    let mut given: Vec<Option<NodeKind>> = Vec::with_capacity(blocks.len());
     for (i, b) in blocks.iter().enumerate() {
         if b.id.trim().is_empty() {
             is.push(format!("blocks[{i}].id"), "must not be empty");
@@ -39,23 +73,18 @@ pub fn compile(train: &TrainSpec, topology: &TopologySpec, season: Season) -> Re
         if reserved.contains(&b.id.as_str()) && b.kind != b.id {
             is.push(format!("blocks[{i}].id"), format!("the id '{}' is reserved for a result column; choose another", b.id));
         }
-        match static_kind(&b.kind) {
-            Some(k) => kinds.push(k),
-            None => {
-                is.push(
-                    format!("blocks[{i}].kind"),
-                    format!("unknown block kind '{}' (known kinds: {})", b.kind, block_kinds().collect::<Vec<_>>().join(", ")),
-                );
-                kinds.push("");
-            }
+        let kind = NodeKind::parse(&b.kind);
+        if kind.is_none() {
+            is.push(format!("blocks[{i}].kind"), format!("unknown block kind '{}' (known kinds: {})", b.kind, block_kinds().collect::<Vec<_>>().join(", ")));
         }
+        given.push(kind);
     }
     // parents
     let mut parent: Vec<Option<usize>> = vec![None; blocks.len()];
     for (i, b) in blocks.iter().enumerate() {
-        match (&b.feeds, kinds[i]) {
-            (Some(_), "pantograph") => is.push(format!("blocks[{i}].feeds"), "the pantograph is the root and feeds no block"),
-            (None, "pantograph") => {}
+        match (&b.feeds, given[i]) {
+            (Some(_), Some(NodeKind::Pantograph)) => is.push(format!("blocks[{i}].feeds"), "the pantograph is the root and feeds no block"),
+            (None, Some(NodeKind::Pantograph)) => {}
             (None, _) => is.push(format!("blocks[{i}].feeds"), format!("block '{}' feeds no block: only the pantograph may be the root", b.id)),
             (Some(f), _) => match index.get(f.as_str()) {
                 Some(&j) if j == i => is.push(format!("blocks[{i}].feeds"), format!("block '{}' feeds itself", b.id)),
@@ -64,18 +93,19 @@ pub fn compile(train: &TrainSpec, topology: &TopologySpec, season: Season) -> Re
             },
         }
     }
-    let count = |k: &str| kinds.iter().filter(|x| **x == k).count();
-    for (k, what) in [("pantograph", "a pantograph"), ("dc_link", "a DC link"), ("gearbox", "a gearbox"), ("motor", "a motor")] {
+    let count = |k: NodeKind| given.iter().filter(|x| **x == Some(k)).count();
+    for (k, what) in [(NodeKind::Pantograph, "a pantograph"), (NodeKind::DcLink, "a DC link"), (NodeKind::Gearbox, "a gearbox"), (NodeKind::Motor, "a motor")] {
         match count(k) {
             1 => {}
             0 => is.push("blocks", format!("the topology has no {k} block: it needs exactly one ({what})")),
             c => is.push("blocks", format!("the topology has {c} {k} blocks: it needs exactly one")),
         }
     }
-    if count("rheostat") > 1 {
+    if count(NodeKind::Rheostat) > 1 {
         is.push("blocks", "at most one rheostat is possible");
     }
-    if !is.is_empty() {
+    let kinds: Vec<NodeKind> = given.iter().flatten().copied().collect();
+    if !is.is_empty() || kinds.len() != blocks.len() {
         return Err(Error::Spec(is.list));
     }
     // cycles: every chain of parents must end at the pantograph
@@ -102,83 +132,85 @@ pub fn compile(train: &TrainSpec, topology: &TopologySpec, season: Season) -> Re
             children[*p].push(i);
         }
     }
-    let find = |k: &str| kinds.iter().position(|x| *x == k).unwrap_or(0);
-    let (gearbox, motor, dc_link, pantograph) = (find("gearbox"), find("motor"), find("dc_link"), find("pantograph"));
-    let is_ancestor = |a: usize, mut i: usize| -> bool {
-        while let Some(p) = parent[i] {
-            if p == a {
-                return true;
-            }
-            i = p;
-        }
-        false
+    let find = |k: NodeKind| kinds.iter().position(|x| *x == k).unwrap_or(0);
+    let mut tree = Tree {
+        gearbox: find(NodeKind::Gearbox),
+        motor: find(NodeKind::Motor),
+        dc_link: find(NodeKind::DcLink),
+        pantograph: find(NodeKind::Pantograph),
+        kinds,
+        parent,
+        children,
+        rheostat: None,
+        storage_branches: Vec::new(),
     };
+    let t = &tree;
+    let (gearbox, motor, dc_link) = (t.gearbox, t.motor, t.dc_link);
 
     // structure rules per kind
     for (i, b) in blocks.iter().enumerate() {
-        let k = kinds[i];
+        let k = t.kinds[i];
         let path = format!("blocks[{i}]");
-        let leaf = matches!(k, "gearbox" | "auxiliary_load" | "onboard_battery_load" | "rheostat" | "battery" | "dlc");
-        if leaf && !children[i].is_empty() {
+        if k.is_leaf() && !t.children[i].is_empty() {
             is.push(&path, format!("a {k} is a leaf: no block may feed '{}'", b.id));
         }
-        if !leaf && children[i].is_empty() && k != "dc_link" {
+        if !k.is_leaf() && t.children[i].is_empty() && k != NodeKind::DcLink {
             is.push(&path, format!("nothing feeds the {k} '{}'", b.id));
         }
     }
-    if parent[gearbox] != Some(motor) {
+    if t.parent[gearbox] != Some(motor) {
         is.push(format!("blocks[{gearbox}].feeds"), "the gearbox must feed the motor");
     }
-    if children[motor].len() != 1 || children[motor][0] != gearbox {
+    if t.children[motor].len() != 1 || t.children[motor][0] != gearbox {
         is.push(format!("blocks[{motor}]"), "the motor must be fed by the gearbox alone");
     }
-    if !is_ancestor(dc_link, motor) {
+    if !t.is_ancestor(dc_link, motor) {
         is.push(format!("blocks[{motor}]"), "the motor must be below the DC link (motor -> inverter -> dc_link)");
     }
-    let mut rheostat = None;
-    if let Some(r) = kinds.iter().position(|x| *x == "rheostat") {
-        let p = parent[r].unwrap_or(dc_link);
+    // a branch from a sink or storage to the DC link, directly or through one converter of its own
+    let branch = |i: usize, converter: NodeKind| -> Option<Option<usize>> {
+        let p = t.parent[i].unwrap_or(dc_link);
         if p == dc_link {
-            rheostat = Some((r, None));
-        } else if kinds[p] == "rheostat_converter" && parent[p] == Some(dc_link) && children[p].len() == 1 {
-            rheostat = Some((r, Some(p)));
+            Some(None)
+        } else if t.kinds[p] == converter && t.parent[p] == Some(dc_link) && t.children[p].len() == 1 {
+            Some(Some(p))
         } else {
-            is.push(format!("blocks[{r}].feeds"), "the rheostat must feed the DC link, directly or through one rheostat_converter that feeds nothing else");
+            None
+        }
+    };
+    let mut rheostat = None;
+    if let Some(r) = t.kinds.iter().position(|x| *x == NodeKind::Rheostat) {
+        match branch(r, NodeKind::RheostatConverter) {
+            Some(c) => rheostat = Some((r, c)),
+            None => {
+                is.push(format!("blocks[{r}].feeds"), "the rheostat must feed the DC link, directly or through one rheostat_converter that feeds nothing else")
+            }
         }
     }
-    for (i, k) in kinds.iter().enumerate() {
-        if *k == "rheostat_converter" && rheostat.map(|(_, c)| c) != Some(Some(i)) {
+    for (i, k) in t.kinds.iter().enumerate() {
+        if *k == NodeKind::RheostatConverter && rheostat.map(|(_, c)| c) != Some(Some(i)) {
             is.push(format!("blocks[{i}]"), "a rheostat_converter must sit between the rheostat and the DC link");
         }
-        if matches!(*k, "motor_inverter") && !is_ancestor(dc_link, i) {
+        if *k == NodeKind::MotorInverter && !t.is_ancestor(dc_link, i) {
             is.push(format!("blocks[{i}]"), "the motor inverter must be below the DC link");
         }
     }
     // storage branches: battery -> battery_converter -> dc_link (or directly), dlc likewise
     let mut storage_branches: Vec<(usize, Option<usize>)> = Vec::new();
-    for (i, k) in kinds.iter().enumerate() {
-        let conv_kind = match *k {
-            "battery" => "battery_converter",
-            "dlc" => "dlc_converter",
-            _ => continue,
-        };
-        let p = parent[i].unwrap_or(dc_link);
-        if p == dc_link {
-            storage_branches.push((i, None));
-        } else if kinds[p] == conv_kind && parent[p] == Some(dc_link) && children[p].len() == 1 {
-            storage_branches.push((i, Some(p)));
-        } else {
-            is.push(format!("blocks[{i}].feeds"), format!("a {k} must feed the DC link, directly or through one {conv_kind} that feeds nothing else"));
+    for (i, k) in t.kinds.iter().enumerate() {
+        let Some(conv_kind) = k.storage_converter() else { continue };
+        match branch(i, conv_kind) {
+            Some(c) => storage_branches.push((i, c)),
+            None => is.push(format!("blocks[{i}].feeds"), format!("a {k} must feed the DC link, directly or through one {conv_kind} that feeds nothing else")),
         }
     }
-    for (i, k) in kinds.iter().enumerate() {
-        if matches!(*k, "battery_converter" | "dlc_converter") && !storage_branches.iter().any(|(_, c)| *c == Some(i)) {
+    for (i, k) in t.kinds.iter().enumerate() {
+        if matches!(*k, NodeKind::BatteryConverter | NodeKind::DlcConverter) && !storage_branches.iter().any(|(_, c)| *c == Some(i)) {
             is.push(format!("blocks[{i}]"), format!("a {k} must sit between its storage and the DC link"));
         }
     }
     // supply system against the topology
-    let has_ac = kinds.iter().any(|k| matches!(*k, "transformer" | "e_transformer"));
-    let supply = train.infrastructure.supply;
+    let has_ac = t.kinds.iter().any(|k| k.is_ac_input());
     if supply.is_ac() && !has_ac {
         is.push("blocks", format!("the supply {:?} is AC but the topology has no transformer or e_transformer", supply));
     }
@@ -188,19 +220,37 @@ pub fn compile(train: &TrainSpec, topology: &TopologySpec, season: Season) -> Re
     if !is.is_empty() {
         return Err(Error::Spec(is.list));
     }
+    tree.rheostat = rheostat;
+    tree.storage_branches = storage_branches;
+    Ok(tree)
+}
 
-    // data of each block
+/// Each block's data from the train, compiled for the season.
+struct BlockData {
+    models: Vec<NodeModel>,
+    storages: Vec<StorageUnit>,
+    motor_speed_max: f64,
+    gear_ratio: f64,
+    /// The blocks with a cooling demand, and the auxiliary load that carries it.
+    cooled: Vec<usize>,
+    cooling_load: Option<usize>,
+}
+
+/// The block resolution: each block's component by name, of the block's kind, compiled; the
+/// cooling demand given to the first auxiliary load.
+fn resolve_blocks(train: &TrainSpec, blocks: &[BlockSpec], tree: &Tree, season: Season) -> Result<BlockData> {
+    let mut is = Issues::new("topology");
     let mut models: Vec<Option<NodeModel>> = vec![None; blocks.len()];
     let mut storages: Vec<StorageUnit> = Vec::new();
     let mut motor_speed_max = 1.0;
     let mut gear_ratio = 1.0;
     for (i, b) in blocks.iter().enumerate() {
-        let k = kinds[i];
-        if k == "dc_link" {
+        let k = tree.kinds[i];
+        if k == NodeKind::DcLink {
             models[i] = Some(NodeModel::DcLink);
             continue;
         }
-        if k == "pantograph" {
+        if k == NodeKind::Pantograph {
             models[i] = Some(NodeModel::Pantograph);
             continue;
         }
@@ -229,13 +279,14 @@ pub fn compile(train: &TrainSpec, topology: &TopologySpec, season: Season) -> Re
             }
         });
     }
-    if !is.is_empty() {
+    let mut models: Vec<NodeModel> = models.into_iter().flatten().collect();
+    if !is.is_empty() || models.len() != blocks.len() {
         return Err(Error::Spec(is.list));
     }
     // cooling demand joins the first auxiliary load
-    let cooled: Vec<usize> = (0..blocks.len()).filter(|&i| matches!(&models[i], Some(NodeModel::Block(b)) if b.p_cool > 0.0)).collect();
-    let cooling_load = kinds.iter().position(|k| *k == "auxiliary_load");
-    let p_cool_sum: f64 = cooled.iter().map(|&i| if let Some(NodeModel::Block(b)) = &models[i] { b.p_cool } else { 0.0 }).sum();
+    let cooled: Vec<usize> = (0..blocks.len()).filter(|&i| matches!(&models[i], NodeModel::Block(b) if b.p_cool > 0.0)).collect();
+    let cooling_load = tree.kinds.iter().position(|k| *k == NodeKind::AuxiliaryLoad);
+    let p_cool_sum: f64 = cooled.iter().map(|&i| if let NodeModel::Block(b) = &models[i] { b.p_cool } else { 0.0 }).sum();
     if !cooled.is_empty() && cooling_load.is_none() {
         is.push("blocks", "some components have a cooling factor p_cool but the topology has no auxiliary_load to carry it");
     }
@@ -246,21 +297,25 @@ pub fn compile(train: &TrainSpec, topology: &TopologySpec, season: Season) -> Re
         return Err(Error::Spec(is.list));
     }
     if let Some(c) = cooling_load {
-        if let Some(NodeModel::Load { cooling, .. }) = &mut models[c] {
+        if let NodeModel::Load { cooling, .. } = &mut models[c] {
             *cooling = !cooled.is_empty();
         }
     }
+    Ok(BlockData { models, storages, motor_speed_max, gear_ratio, cooled, cooling_load })
+}
 
+/// The ordering: the nodes in evaluation order (children before parents), sorted into those fixed
+/// below the DC link, those carrying the cooling demand, the side branches and the path to the
+/// pantograph; the rheostat and storage branches, which the control sets, apart.
+fn order(train: &TrainSpec, topology: &TopologySpec, tree: Tree, data: BlockData) -> Chain {
+    let blocks = &topology.blocks;
+    let Tree { kinds, parent, children, gearbox, motor, dc_link, pantograph, rheostat, ref storage_branches } = tree;
+    let BlockData { models, mut storages, motor_speed_max, gear_ratio, cooled, cooling_load } = data;
     let nodes: Vec<Node> = blocks
         .iter()
+        .zip(models)
         .enumerate()
-        .map(|(i, b)| Node {
-            id: b.id.clone(),
-            kind: kinds[i],
-            parent: parent[i],
-            children: children[i].clone(),
-            model: models[i].take().unwrap_or(NodeModel::DcLink),
-        })
+        .map(|(i, (b, model))| Node { id: b.id.clone(), kind: kinds[i], parent: parent[i], children: children[i].clone(), model })
         .collect();
 
     // evaluation order: post-order from the root, children before parents
@@ -284,6 +339,7 @@ pub fn compile(train: &TrainSpec, topology: &TopologySpec, season: Season) -> Re
         rheo_nodes.push(u.node);
         rheo_nodes.extend(u.converter);
     }
+    let is_ancestor = |a: usize, i: usize| Tree::is_ancestor_in(&parent, a, i);
     let carries_cooling = |i: usize| cooling_load.map(|c| c == i || is_ancestor(i, c)).unwrap_or(false) && !cooled.is_empty();
     let mut below_fixed = Vec::new();
     let mut below_loop = Vec::new();
@@ -337,7 +393,7 @@ pub fn compile(train: &TrainSpec, topology: &TopologySpec, season: Season) -> Re
     let receptivity_w = train.infrastructure.receptivity_kw.map(|r| r * 1e3).unwrap_or(f64::INFINITY);
     let wheel_d = train.vehicle.wheel_diameter_m;
     let motor_rad_s_per_mps = gear_ratio * 2.0 / wheel_d;
-    Ok(Chain {
+    Chain {
         name: topology.name.clone(),
         nodes,
         gearbox,
@@ -365,7 +421,7 @@ pub fn compile(train: &TrainSpec, topology: &TopologySpec, season: Season) -> Re
         dc_traction_child,
         dc_aux_children,
         data_names: blocks.iter().map(|b| b.data.clone().unwrap_or_else(|| b.id.clone())).collect(),
-    })
+    }
 }
 
 /// Enables partial switch-off and/or load distribution between the traction groups (one motor
@@ -377,7 +433,7 @@ pub fn configure_traction(chain: &mut Chain, train: &TrainSpec, switch_off: bool
     }
     let mut is = Issues::new("train");
     let motor = chain.motor;
-    let Some(inverter) = chain.nodes[motor].parent.filter(|&p| chain.nodes[p].kind == "motor_inverter") else {
+    let Some(inverter) = chain.nodes[motor].parent.filter(|&p| chain.nodes[p].kind == NodeKind::MotorInverter) else {
         return Err(Error::spec("topology", "blocks", "load distribution needs the motor to feed a motor_inverter directly"));
     };
     if chain.nodes[inverter].children.len() != 1 {
@@ -411,21 +467,21 @@ fn topology_data_name(chain: &Chain, node: usize) -> String {
 /// and the auxiliary converters moved where the options say.
 pub fn specialise(topology: &TopologySpec, train: &TrainSpec, options: &SimulationOptions) -> Result<TopologySpec> {
     let mut t = topology.clone();
-    let has_component = |kind: &str| train.components.values().any(|c| c.kind() == kind);
-    let find_data = |kind: &str| train.components.iter().find(|(_, c)| c.kind() == kind).map(|(k, _)| k.clone());
-    let wanted: &[&str] = match options.storage {
-        StorageChoice::Auto => &["battery", "dlc"],
+    let has_component = |kind: NodeKind| train.components.values().any(|c| c.kind() == kind);
+    let find_data = |kind: NodeKind| train.components.iter().find(|(_, c)| c.kind() == kind).map(|(k, _)| k.clone());
+    let is = |b: &BlockSpec, kind: NodeKind| b.kind == kind.name();
+    let wanted: &[NodeKind] = match options.storage {
+        StorageChoice::Auto | StorageChoice::Both => &[NodeKind::Battery, NodeKind::Dlc],
         StorageChoice::None => &[],
-        StorageChoice::Battery => &["battery"],
-        StorageChoice::Dlc => &["dlc"],
-        StorageChoice::Both => &["battery", "dlc"],
+        StorageChoice::Battery => &[NodeKind::Battery],
+        StorageChoice::Dlc => &[NodeKind::Dlc],
     };
-    for (kind, conv) in [("battery", "battery_converter"), ("dlc", "dlc_converter")] {
+    for (kind, conv) in [(NodeKind::Battery, NodeKind::BatteryConverter), (NodeKind::Dlc, NodeKind::DlcConverter)] {
         let want = wanted.contains(&kind);
-        let present = t.blocks.iter().any(|b| b.kind == kind);
+        let present = t.blocks.iter().any(|b| is(b, kind));
         if !want {
             if options.storage != StorageChoice::Auto {
-                t.blocks.retain(|b| b.kind != kind && b.kind != conv);
+                t.blocks.retain(|b| !is(b, kind) && !is(b, conv));
             }
             continue;
         }
@@ -438,22 +494,22 @@ pub fn specialise(topology: &TopologySpec, train: &TrainSpec, options: &Simulati
             }
             return Err(Error::spec("options", "storage", format!("the train has no {kind} component for the storage asked for")));
         }
-        let Some(dc) = t.blocks.iter().find(|b| b.kind == "dc_link").map(|b| b.id.clone()) else {
+        let Some(dc) = t.blocks.iter().find(|b| is(b, NodeKind::DcLink)).map(|b| b.id.clone()) else {
             continue; // compile reports the missing DC link
         };
-        let feeds = if has_component(conv) { conv.to_string() } else { dc.clone() };
-        t.blocks.push(BlockSpec { id: kind.to_string(), kind: kind.to_string(), feeds: Some(feeds), data: find_data(kind) });
+        let feeds = if has_component(conv) { conv.name().to_string() } else { dc.clone() };
+        t.blocks.push(BlockSpec { id: kind.name().to_string(), kind: kind.name().to_string(), feeds: Some(feeds), data: find_data(kind) });
         if has_component(conv) {
-            t.blocks.push(BlockSpec { id: conv.to_string(), kind: conv.to_string(), feeds: Some(dc), data: find_data(conv) });
+            t.blocks.push(BlockSpec { id: conv.name().to_string(), kind: conv.name().to_string(), feeds: Some(dc), data: find_data(conv) });
         }
     }
     match options.auxiliary_connection {
         AuxConnection::Topology => {}
         AuxConnection::DcLink | AuxConnection::Transformer => {
             let target = if options.auxiliary_connection == AuxConnection::DcLink {
-                t.blocks.iter().find(|b| b.kind == "dc_link")
+                t.blocks.iter().find(|b| is(b, NodeKind::DcLink))
             } else {
-                t.blocks.iter().find(|b| b.kind == "transformer" || b.kind == "e_transformer")
+                t.blocks.iter().find(|b| NodeKind::parse(&b.kind).is_some_and(NodeKind::is_ac_input))
             }
             .map(|b| b.id.clone());
             let Some(target) = target else {
@@ -463,7 +519,7 @@ pub fn specialise(topology: &TopologySpec, train: &TrainSpec, options: &Simulati
                     "this topology has no transformer to connect the auxiliaries to (DC topologies connect them to the DC link)",
                 ));
             };
-            for b in t.blocks.iter_mut().filter(|b| b.kind == "auxiliary_converter") {
+            for b in t.blocks.iter_mut().filter(|b| b.kind == NodeKind::AuxiliaryConverter.name()) {
                 b.feeds = Some(target.clone());
             }
         }
@@ -474,8 +530,8 @@ pub fn specialise(topology: &TopologySpec, train: &TrainSpec, options: &Simulati
 /// Storage units in the order they serve and charge.
 pub fn storage_order(chain: &Chain, priority: StoragePriority) -> Vec<usize> {
     let first = match priority {
-        StoragePriority::Dlc => "dlc",
-        StoragePriority::Battery => "battery",
+        StoragePriority::Dlc => NodeKind::Dlc,
+        StoragePriority::Battery => NodeKind::Battery,
     };
     let mut order: Vec<usize> = (0..chain.storages.len()).collect();
     order.sort_by_key(|&u| if chain.nodes[chain.storages[u].node].kind == first { 0 } else { 1 });

@@ -201,7 +201,7 @@ fn wrong_type(found: &str, expected: &str) -> String {
         _ => match found {
             "sequence" => "a list".to_string(),
             "map" => "a mapping".to_string(),
-            "null" | "unit value" => "nothing (null)".to_string(),
+            "null" | "unit value" => "an empty value".to_string(),
             other => other.to_string(),
         },
     };

@@ -2,6 +2,7 @@
 //! parameters of Table 2) and the infrastructure it runs on (C30).
 
 use super::efficiency::EfficiencySpec;
+use super::topology::{NodeKind, COMPONENT_KINDS};
 use crate::error::Issues;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -462,53 +463,34 @@ pub enum ComponentSpec {
     Dlc(DlcSpec),
 }
 
-pub const COMPONENT_KINDS: &[&str] = &[
-    "gearbox",
-    "motor",
-    "motor_inverter",
-    "rheostat_converter",
-    "rheostat",
-    "absorption_circuit",
-    "line_converter",
-    "transformer",
-    "e_transformer",
-    "line_inductor",
-    "auxiliary_converter",
-    "auxiliary_load",
-    "onboard_battery_converter",
-    "onboard_battery_load",
-    "battery_converter",
-    "battery",
-    "dlc_converter",
-    "dlc",
-];
-
 // Deserialised by hand so that errors inside a component keep their field path (serde's internally
 // tagged enums buffer their content and lose it).
 impl<'de> Deserialize<'de> for ComponentSpec {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         use super::tagged::{nested, take_tag};
         let mut v = serde_json::Value::deserialize(d)?;
-        let kind = take_tag::<D::Error>(&mut v, "kind", COMPONENT_KINDS)?;
-        Ok(match kind.as_str() {
-            "gearbox" => ComponentSpec::Gearbox(nested(v)?),
-            "motor" => ComponentSpec::Motor(nested(v)?),
-            "motor_inverter" => ComponentSpec::MotorInverter(nested(v)?),
-            "rheostat_converter" => ComponentSpec::RheostatConverter(nested(v)?),
-            "rheostat" => ComponentSpec::Rheostat(nested(v)?),
-            "absorption_circuit" => ComponentSpec::AbsorptionCircuit(nested(v)?),
-            "line_converter" => ComponentSpec::LineConverter(nested(v)?),
-            "transformer" => ComponentSpec::Transformer(nested(v)?),
-            "e_transformer" => ComponentSpec::ETransformer(nested(v)?),
-            "line_inductor" => ComponentSpec::LineInductor(nested(v)?),
-            "auxiliary_converter" => ComponentSpec::AuxiliaryConverter(nested(v)?),
-            "auxiliary_load" => ComponentSpec::AuxiliaryLoad(nested(v)?),
-            "onboard_battery_converter" => ComponentSpec::OnboardBatteryConverter(nested(v)?),
-            "battery_converter" => ComponentSpec::BatteryConverter(nested(v)?),
-            "battery" => ComponentSpec::Battery(nested(v)?),
-            "dlc_converter" => ComponentSpec::DlcConverter(nested(v)?),
-            "dlc" => ComponentSpec::Dlc(nested(v)?),
-            _ => ComponentSpec::OnboardBatteryLoad(nested(v)?),
+        let kind = take_tag::<D::Error>(&mut v, "kind", &COMPONENT_KINDS)?;
+        Ok(match NodeKind::parse(&kind) {
+            Some(NodeKind::Gearbox) => ComponentSpec::Gearbox(nested(v)?),
+            Some(NodeKind::Motor) => ComponentSpec::Motor(nested(v)?),
+            Some(NodeKind::MotorInverter) => ComponentSpec::MotorInverter(nested(v)?),
+            Some(NodeKind::RheostatConverter) => ComponentSpec::RheostatConverter(nested(v)?),
+            Some(NodeKind::Rheostat) => ComponentSpec::Rheostat(nested(v)?),
+            Some(NodeKind::AbsorptionCircuit) => ComponentSpec::AbsorptionCircuit(nested(v)?),
+            Some(NodeKind::LineConverter) => ComponentSpec::LineConverter(nested(v)?),
+            Some(NodeKind::Transformer) => ComponentSpec::Transformer(nested(v)?),
+            Some(NodeKind::ETransformer) => ComponentSpec::ETransformer(nested(v)?),
+            Some(NodeKind::LineInductor) => ComponentSpec::LineInductor(nested(v)?),
+            Some(NodeKind::AuxiliaryConverter) => ComponentSpec::AuxiliaryConverter(nested(v)?),
+            Some(NodeKind::AuxiliaryLoad) => ComponentSpec::AuxiliaryLoad(nested(v)?),
+            Some(NodeKind::OnboardBatteryConverter) => ComponentSpec::OnboardBatteryConverter(nested(v)?),
+            Some(NodeKind::OnboardBatteryLoad) => ComponentSpec::OnboardBatteryLoad(nested(v)?),
+            Some(NodeKind::BatteryConverter) => ComponentSpec::BatteryConverter(nested(v)?),
+            Some(NodeKind::Battery) => ComponentSpec::Battery(nested(v)?),
+            Some(NodeKind::DlcConverter) => ComponentSpec::DlcConverter(nested(v)?),
+            Some(NodeKind::Dlc) => ComponentSpec::Dlc(nested(v)?),
+            // take_tag admits the component kinds only
+            Some(NodeKind::DcLink | NodeKind::Pantograph) | None => return Err(serde::de::Error::custom(format!("'{kind}' is not a component kind"))),
         })
     }
 }
@@ -531,27 +513,27 @@ impl ComponentSpec {
         }
     }
 
-    /// The `kind` tag as written in files.
-    pub fn kind(&self) -> &'static str {
+    /// The component's kind (the `kind` tag as files write it: `kind().name()`).
+    pub fn kind(&self) -> NodeKind {
         match self {
-            ComponentSpec::Gearbox(_) => "gearbox",
-            ComponentSpec::Motor(_) => "motor",
-            ComponentSpec::MotorInverter(_) => "motor_inverter",
-            ComponentSpec::RheostatConverter(_) => "rheostat_converter",
-            ComponentSpec::Rheostat(_) => "rheostat",
-            ComponentSpec::AbsorptionCircuit(_) => "absorption_circuit",
-            ComponentSpec::LineConverter(_) => "line_converter",
-            ComponentSpec::Transformer(_) => "transformer",
-            ComponentSpec::ETransformer(_) => "e_transformer",
-            ComponentSpec::LineInductor(_) => "line_inductor",
-            ComponentSpec::AuxiliaryConverter(_) => "auxiliary_converter",
-            ComponentSpec::AuxiliaryLoad(_) => "auxiliary_load",
-            ComponentSpec::OnboardBatteryConverter(_) => "onboard_battery_converter",
-            ComponentSpec::OnboardBatteryLoad(_) => "onboard_battery_load",
-            ComponentSpec::BatteryConverter(_) => "battery_converter",
-            ComponentSpec::Battery(_) => "battery",
-            ComponentSpec::DlcConverter(_) => "dlc_converter",
-            ComponentSpec::Dlc(_) => "dlc",
+            ComponentSpec::Gearbox(_) => NodeKind::Gearbox,
+            ComponentSpec::Motor(_) => NodeKind::Motor,
+            ComponentSpec::MotorInverter(_) => NodeKind::MotorInverter,
+            ComponentSpec::RheostatConverter(_) => NodeKind::RheostatConverter,
+            ComponentSpec::Rheostat(_) => NodeKind::Rheostat,
+            ComponentSpec::AbsorptionCircuit(_) => NodeKind::AbsorptionCircuit,
+            ComponentSpec::LineConverter(_) => NodeKind::LineConverter,
+            ComponentSpec::Transformer(_) => NodeKind::Transformer,
+            ComponentSpec::ETransformer(_) => NodeKind::ETransformer,
+            ComponentSpec::LineInductor(_) => NodeKind::LineInductor,
+            ComponentSpec::AuxiliaryConverter(_) => NodeKind::AuxiliaryConverter,
+            ComponentSpec::AuxiliaryLoad(_) => NodeKind::AuxiliaryLoad,
+            ComponentSpec::OnboardBatteryConverter(_) => NodeKind::OnboardBatteryConverter,
+            ComponentSpec::OnboardBatteryLoad(_) => NodeKind::OnboardBatteryLoad,
+            ComponentSpec::BatteryConverter(_) => NodeKind::BatteryConverter,
+            ComponentSpec::Battery(_) => NodeKind::Battery,
+            ComponentSpec::DlcConverter(_) => NodeKind::DlcConverter,
+            ComponentSpec::Dlc(_) => NodeKind::Dlc,
         }
     }
 }
