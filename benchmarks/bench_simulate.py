@@ -5,9 +5,8 @@ on timing. Build in release first (./dev.sh bench does)."""
 import statistics
 import time
 
-from railwatt.simulation import prepare, run
-
 import railwatt
+from railwatt import case, library
 
 
 def timed(fn, repeat):
@@ -19,11 +18,15 @@ def timed(fn, repeat):
     return statistics.median(out) * 1e3, min(out) * 1e3
 
 
+def prepare() -> case.Case:
+    return case.build(profile=library.DEFAULT_PROFILE)
+
+
 def main():
     inputs = prepare()
-    steps = run(inputs).summary["steps"]
+    steps = case.run(inputs).simulation.summary["steps"]
     prep_med, prep_min = timed(prepare, 20)
-    run_med, run_min = timed(lambda: run(inputs), 50)
+    run_med, run_min = timed(lambda: case.run(inputs), 50)
     full_med, full_min = timed(railwatt.simulate, 20)
     print(f"default scenario: {steps} steps")
     print(f"  read and resolve the inputs      {prep_med:8.2f} ms (median)  {prep_min:8.2f} ms (best)")

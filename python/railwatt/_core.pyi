@@ -7,6 +7,7 @@ __all__ = [
     "SpecError",
     "__version__",
     "batch",
+    "indicator_names",
     "option_schemas",
     "override_target",
     "plan_case",
@@ -42,6 +43,9 @@ def validate(kind: str, json: str, train: Optional[str] = None) -> list[tuple[st
 
 def option_schemas() -> str:
     """The JSON schemas of the simulation options (``options``) and of the planner options (``plan_options``)."""
+
+def indicator_names() -> list[str]:
+    """The summary fields a batch gives as numbers."""
 
 def override_target(path: str) -> tuple[str, str]:
     """What an override path changes: (document, path within it)."""

@@ -292,12 +292,12 @@ def _cmd_sweep(a: argparse.Namespace) -> int:
     def say(msg: str) -> None:
         print(f"\r[{time.perf_counter() - t0:7.1f} s] {msg}   ", end="", file=sys.stderr, flush=True)
 
-    doc, src = load_sweep(a.sweep)
+    doc, src = load_sweep(a.sweep, force=a.force)
     names, combos = expand(doc, src)
     out = a.out or f"{Path(a.sweep).stem}_results"
     print(f"sweep {src}: {len(combos)} variants over {', '.join(names)} -> {out}", file=sys.stderr)
     table = run_sweep(
-        doc,
+        a.sweep,
         out,
         workers=a.workers,
         scheduler=a.scheduler,
@@ -305,9 +305,10 @@ def _cmd_sweep(a: argparse.Namespace) -> int:
         resume=a.resume,
         chunk=a.chunk,
         progress=say,
+        force=a.force,
     )
     print(file=sys.stderr)
-    files = plot_sweep(table, names, out)
+    files = plot_sweep(table, names, out, doc.get("indicators") or ("energy_pantograph_net_kwh", "wh_per_km"))
     errors = int((table["status"] != "ok").sum())
     print(f"{len(table)} rows ({errors} errors) in {out}/results.parquet and results.csv; {len(files)} plots")
     return 0 if errors == 0 else 1
@@ -356,9 +357,11 @@ def _documents(p: argparse.ArgumentParser, *, profile: bool, track: bool, run: b
 
 def build_parser() -> argparse.ArgumentParser:
     from . import __version__
+    from .sweep import MAX_VARIANTS
 
     p = argparse.ArgumentParser(prog="railwatt", description="Energy simulation of electric railway vehicles.")
     p.add_argument("--version", action="version", version=f"railwatt {__version__}")
+    p.add_argument("--debug", action="store_true", help="show the traceback of an internal error")
     sub = p.add_subparsers(dest="command", required=True)
     s = sub.add_parser("simulate", help="backward energy simulation of a speed profile")
     _documents(s, profile=True, track=False)
@@ -400,6 +403,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--resume", action="store_true", help="go on with a sweep that stopped: skip the chunks already written"
     )
     sw.add_argument("--chunk", type=int, help="variants per task (default 32)")
+    sw.add_argument("--force", action="store_true", help=f"run more than {MAX_VARIANTS:,} variants")
     sw.set_defaults(func=_cmd_sweep)
     va = sub.add_parser("validate", help="check a train, topology, track, profile or scenario and list every problem")
     va.add_argument("path")
@@ -408,6 +412,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """The command: exit 0 when done, 2 for invalid input, 3 for a run that failed, 130 when
+    interrupted; one line per problem, a traceback only with ``--debug``."""
     args = build_parser().parse_args(argv)
     command: Callable[[argparse.Namespace], int] = args.func
     try:
@@ -419,9 +425,26 @@ def main(argv: list[str] | None = None) -> int:
     except SimulationError as e:
         print(f"railwatt: simulation failed: {e}", file=sys.stderr)
         return 3
+    except KeyboardInterrupt:
+        print("railwatt: interrupted", file=sys.stderr)
+        return 130
     except OSError as e:
+        if args.debug:
+            raise
         print(f"railwatt: error: {e.filename or ''}: {e.strerror or e}", file=sys.stderr)
         return 2
+    except MemoryError:
+        print("railwatt: error: out of memory: the input is larger than this machine can run", file=sys.stderr)
+        return 3
+    except Exception as e:  # not railwatt's own: one line, the traceback with --debug
+        if args.debug:
+            raise
+        print(
+            f"railwatt: internal error: {type(e).__name__}: {e} (run with --debug for the traceback, and "
+            "please report it)",
+            file=sys.stderr,
+        )
+        return 3
 
 
 if __name__ == "__main__":

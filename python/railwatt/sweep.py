@@ -27,6 +27,7 @@ Results do not depend on the number of workers: each variant is computed on its 
 from __future__ import annotations
 
 import copy
+import difflib
 import itertools
 import json
 import math
@@ -79,26 +80,43 @@ DEFAULT_INDICATORS = [
 ]
 
 
-def load_sweep(path_or_dict: str | Path | dict[str, Any]) -> tuple[dict[str, Any], str]:
-    """A sweep file (or dict), checked: every problem of its structure and of its axes' paths."""
+FIELDS = ("name", "description", "base", "axes", "combine", "indicators", "chunk")
+AXIS_FIELDS = ("path", "values", "range", "random")
+#: the most variants a sweep runs without ``force``
+MAX_VARIANTS = 10_000_000
+
+
+def load_sweep(path_or_dict: str | Path | dict[str, Any], force: bool = False) -> tuple[dict[str, Any], str]:
+    """A sweep file (or dict), checked in full before any variant runs: every field, every axis
+    (its path, its values, range or random samples), the indicators and the number of variants
+    (more than ``MAX_VARIANTS`` only with ``force``)."""
     if isinstance(path_or_dict, dict):
         doc, src = copy.deepcopy(path_or_dict), "<sweep dict>"
     else:
         doc, src = read_document(Path(path_or_dict)), str(path_or_dict)
     issues: list[tuple[str, str, str]] = []
     for k in doc:
-        if k not in ("name", "description", "base", "axes", "combine", "indicators", "chunk"):
-            issues.append((src, k, "unknown field (known: name, base, axes, combine, indicators, chunk)"))
-    axes = doc.get("axes") or []
+        if k not in FIELDS:
+            issues.append((src, k, f"unknown field (known: {', '.join(FIELDS)})"))
+    for k in ("name", "description"):
+        if k in doc and not isinstance(doc[k], str):
+            issues.append((src, k, "expected text"))
+    if "base" in doc and not isinstance(doc["base"], (str, dict)):
+        issues.append((src, "base", "expected a scenario: a library name, a file or a mapping"))
+    axes = doc.get("axes")
     if not isinstance(axes, list) or not axes:
         issues.append((src, "axes", "give a list of axes, each with a path and values, a range or random"))
         axes = []
+    counts = []
     for i, ax in enumerate(axes):
         p = f"axes[{i}]"
-        if not isinstance(ax, dict) or "path" not in ax:
-            issues.append((src, p, "an axis needs a path"))
+        if not isinstance(ax, dict) or "path" not in ax or not isinstance(ax["path"], str):
+            issues.append((src, p, "an axis is a mapping with a path (text) and values, a range or random"))
             continue
-        path = str(ax["path"])
+        for k in ax:
+            if k not in AXIS_FIELDS:
+                issues.append((src, f"{p}.{k}", f"unknown field (known: {', '.join(AXIS_FIELDS)})"))
+        path = ax["path"]
         head, _, name = path.partition(".")
         if not (head == "general_inputs" and name in _case.REFERENCES):
             try:
@@ -108,32 +126,92 @@ def load_sweep(path_or_dict: str | Path | dict[str, Any]) -> tuple[dict[str, Any
         kinds = [k for k in ("values", "range", "random") if k in ax]
         if len(kinds) != 1:
             issues.append((src, p, "give exactly one of values, range, random"))
+            continue
+        try:
+            counts.append(axis_count(ax, f"{src}: {p}"))
+        except SpecError as e:
+            issues += e.issues
     if doc.get("combine", "grid") not in ("grid", "zip"):
         issues.append((src, "combine", "grid or zip"))
+    chunk = doc.get("chunk")
+    if chunk is not None and (not isinstance(chunk, int) or isinstance(chunk, bool) or not 1 <= chunk <= 100_000):
+        issues.append((src, "chunk", f"{chunk!r}: a number of variants per task, 1 to 100000"))
+    indicators = doc.get("indicators")
+    if indicators is not None:
+        known = _core.indicator_names()
+        if not isinstance(indicators, list) or not indicators or not all(isinstance(x, str) for x in indicators):
+            issues.append((src, "indicators", "expected a list of summary fields"))
+        else:
+            for j, name in enumerate(indicators):
+                if name not in known:
+                    close = difflib.get_close_matches(name, known, n=1)
+                    hint = f" (did you mean '{close[0]}'?)" if close else f" (known: {', '.join(known)})"
+                    issues.append((src, f"indicators[{j}]", f"'{name}' is not a numeric field of the summary{hint}"))
+    if counts and len(counts) == len(axes) and not issues:
+        if doc.get("combine", "grid") == "zip" and len(set(counts)) != 1:
+            issues.append((src, "axes", f"zip needs axes of one length, found {sorted(set(counts))}"))
+        total = counts[0] if doc.get("combine", "grid") == "zip" else math.prod(counts)
+        if total > MAX_VARIANTS and not force:
+            issues.append((src, "axes", f"{total:,} variants: more than {MAX_VARIANTS:,} run only with --force"))
     if issues:
         raise SpecError(issues)
     return doc, src
 
 
-def axis_values(ax: dict[str, Any], where: str) -> list[Any]:
-    """The values of one axis: its list, its range or its seeded random samples."""
+def axis_count(ax: dict[str, Any], where: str) -> int:
+    """The number of values of an axis, checked without making them."""
     if "values" in ax:
-        return list(ax["values"])
+        v = ax["values"]
+        if not isinstance(v, list) or not v:
+            raise SpecError([(where, "values", "expected a list of at least one value")])
+        return len(v)
     if "range" in ax:
         r = ax["range"]
+        if not isinstance(r, dict) or set(r) - {"start", "stop", "step"}:
+            raise SpecError([(where, "range", "expected {start, stop, step}")])
         try:
             start, stop, step = float(r["start"]), float(r["stop"]), float(r["step"])
         except (KeyError, TypeError, ValueError):
             raise SpecError([(where, "range", "needs numbers start, stop and step")]) from None
+        if not all(map(math.isfinite, (start, stop, step))):
+            raise SpecError([(where, "range", "start, stop and step must be finite numbers")])
         if step <= 0:
             raise SpecError([(where, "range.step", "must be positive")])
-        n = int(math.floor((stop - start) / step + 1e-9)) + 1
+        if stop < start:
+            raise SpecError([(where, "range.stop", f"{stop:g} is below the start {start:g}")])
+        return int(math.floor((stop - start) / step + 1e-9)) + 1
+    r = ax["random"]
+    if not isinstance(r, dict) or set(r) - {"low", "high", "n", "seed"}:
+        raise SpecError([(where, "random", "expected {low, high, n, seed}")])
+    try:
+        low, high, n = float(r["low"]), float(r["high"]), r["n"]
+        seed = r.get("seed", 0)
+    except (KeyError, TypeError, ValueError):
+        raise SpecError([(where, "random", "needs numbers low and high and a count n")]) from None
+    if not (math.isfinite(low) and math.isfinite(high)) or high < low:
+        raise SpecError([(where, "random", "low and high must be finite, low at most high")])
+    if not isinstance(n, int) or isinstance(n, bool) or n < 1:
+        raise SpecError([(where, "random.n", f"{n!r}: a whole number of samples, at least 1")])
+    if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0:
+        raise SpecError([(where, "random.seed", f"{seed!r}: a whole number, at least 0")])
+    return n
+
+
+def axis_values(ax: dict[str, Any], where: str) -> list[Any]:
+    """The values of one axis (checked by :func:`axis_count`): its list, its range or its seeded
+    random samples."""
+    n = axis_count(ax, where)
+    if "values" in ax:
+        return list(ax["values"])
+    if "range" in ax:
+        r = ax["range"]
+        start, step = float(r["start"]), float(r["step"])
         return [round(start + i * step, 12) for i in range(n)]
     r = ax["random"]
     import numpy as np
 
     rng = np.random.default_rng(int(r.get("seed", 0)))
-    return [float(x) for x in rng.uniform(float(r["low"]), float(r["high"]), int(r["n"]))]
+    return [float(x) for x in rng.uniform(float(r["low"]), float(r["high"]), n)]
 
 
 def expand(sweep: dict[str, Any], src: str) -> tuple[list[str], list[Combo]]:
@@ -297,6 +375,46 @@ def chunk_table(
     return cols
 
 
+def fingerprint(sweep: dict[str, Any], base: Scenario, chunk: int, indicators: list[str]) -> str:
+    """What the parts of a sweep depend on: its definition, its chunking and indicators, and the
+    base scenario's documents as read."""
+    import hashlib
+
+    refs = dict(base.references)
+    if refs.get("track") is None and refs.get("profile") is None:
+        refs["track"] = library.DEFAULT_TRACK
+    docs = _documents(refs, _case.own_topology(base.overrides))
+    text = json.dumps(
+        {"sweep": sweep, "chunk": chunk, "indicators": indicators, "base": base.overrides, "documents": docs},
+        sort_keys=True,
+        default=str,
+    )
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def _check_fingerprint(out: Path, print_: str) -> None:
+    """Keeps the fingerprint in the folder; refuses to add parts to another sweep's."""
+    f = out / "sweep.fingerprint"
+    if f.exists():
+        if f.read_text().strip() != print_:
+            raise SpecError(
+                [
+                    (
+                        str(out),
+                        "",
+                        "holds parts of another sweep (its definition or its inputs changed): "
+                        "use another folder, or remove this one to start again",
+                    )
+                ]
+            )
+        return
+    if (out / "parts").exists() and any((out / "parts").glob("part-*.parquet")):
+        raise SpecError(
+            [(str(out), "", "holds parts without a fingerprint: they cannot be checked; use another folder")]
+        )
+    atomic(f, lambda p: Path(p).write_text(print_ + "\n"))
+
+
 def _write_part(
     out: Path, chunk_id: int, columns: dict[str, Any], names: list[str], combos_by_id: dict[int, Combo]
 ) -> None:
@@ -322,23 +440,26 @@ def run_sweep(
     chunk: int | None = None,
     progress: Callable[[str], None] | None = None,
     on_chunk: Callable[..., None] | None = None,
+    force: bool = False,
 ) -> pd.DataFrame:
     """Runs a sweep into ``out_dir`` and returns the results table (a row per variant, in order).
 
     ``in_process``: in this process, `workers` threads; else on Dask: the cluster at ``scheduler``, or
     a local cluster of ``workers`` processes. ``on_chunk(chunk_id)`` is called after each chunk is
-    written (a test hook)."""
+    written (a test hook). ``force``: run more than ``MAX_VARIANTS`` variants. The folder keeps a
+    fingerprint of the sweep and its base documents: ``resume`` refuses parts written for another."""
     import pandas as pd
 
-    doc, src = load_sweep(sweep)
+    doc, src = load_sweep(sweep, force=force)
     out = Path(out_dir)
     parts = out / "parts"
     if parts.exists() and any(parts.glob("part-*.parquet")) and not resume:
         raise SpecError([(str(out), "", "holds results of a sweep already: use --resume to go on, or another folder")])
-    parts.mkdir(parents=True, exist_ok=True)
-    _, names, combos, _ = _prepared(doc, src)
+    base, names, combos, _ = _prepared(doc, src)
     indicators = doc.get("indicators") or DEFAULT_INDICATORS
     size = int(chunk or doc.get("chunk") or 32)
+    _check_fingerprint(out, fingerprint(doc, base, size, indicators))
+    parts.mkdir(parents=True, exist_ok=True)
     chunks = [list(range(i, min(i + size, len(combos)))) for i in range(0, len(combos), size)]
     done = {int(p.stem.split("-")[1]) for p in parts.glob("part-*.parquet")}
     todo = [c for c in range(len(chunks)) if c not in done]
@@ -436,7 +557,10 @@ def plot_sweep(
     import pandas as pd
 
     files: list[Path] = []
+    indicators = [i for i in indicators if i in table][:2]
     ok = table[table["status"] == "ok"]
+    if not indicators:
+        return files
     for name in names:
         x = pd.to_numeric(ok[name], errors="coerce")
         if x.isna().all():

@@ -148,7 +148,7 @@ def test_an_interrupted_run_leaves_no_corrupt_output(tmp_path):
     p.wait(timeout=60)
     assert p.returncode == -signal.SIGKILL
     visible = sorted(f.name for f in out.iterdir() if not f.name.startswith("."))
-    assert visible == ["results.xlsx", "sections.csv", "summary.json", "timeseries.csv", "timeseries.parquet"]
+    assert visible == ["manifest.json", "results.xlsx", "sections.csv", "summary.json", "timeseries.csv", "timeseries.parquet"]
     # every visible file is complete and readable
     import openpyxl
 
@@ -156,8 +156,10 @@ def test_an_interrupted_run_leaves_no_corrupt_output(tmp_path):
     assert len(pd.read_csv(out / "timeseries.csv")) == before["steps"]
     assert json.loads((out / "summary.json").read_text())["steps"] == before["steps"]
     pd.read_parquet(out / "timeseries.parquet")
-    # what is left of the interrupted file is hidden and says it is partial
+    # what is left of the interrupted run is hidden and says it is partial; the next run removes it
     assert all(".part" in f.name for f in out.iterdir() if f.name.startswith("."))
+    assert subprocess.run(cmd, capture_output=True, timeout=300).returncode == 0
+    assert not [f for f in out.iterdir() if f.name.startswith(".")]
 
 
 def test_run_with_a_scenario_file_and_errors(tmp_path):

@@ -78,6 +78,11 @@ pub fn validate_case(case: &CaseSpec, profile: Option<&spec::ProfileSpec>) -> Ve
         Err(e) => return e.issues().to_vec(),
     };
     let mut issues = Vec::new();
+    if resolved.track.is_some() {
+        let mut is = error::Issues::new("plan_options");
+        resolved.plan_options.validate(&mut is);
+        issues.extend(is.list);
+    }
     if let Ok(topology) = chosen_topology(&resolved) {
         if let Err(e) = Model::compile(&resolved.train, topology, &resolved.options) {
             issues.extend(e.issues().iter().cloned());

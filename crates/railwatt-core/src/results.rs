@@ -97,6 +97,14 @@ pub struct Summary {
 impl Summary {
     /// The values of the named fields, NaN for one that is not a number here (absent, `null`, a
     /// text or a list); booleans count as 0 and 1.
+    /// The fields that [`Summary::indicators`] gives as numbers (counts and flags included; a
+    /// state of charge is a number when the train has storage).
+    pub fn indicator_names() -> Vec<String> {
+        let v = serde_json::to_value(Summary::default()).unwrap_or_default();
+        let numeric = |x: &serde_json::Value| x.is_number() || x.is_boolean() || x.is_null();
+        v.as_object().map(|m| m.iter().filter(|(_, x)| numeric(x)).map(|(k, _)| k.clone()).collect()).unwrap_or_default()
+    }
+
     pub fn indicators(&self, names: &[String]) -> Vec<f64> {
         let v = serde_json::to_value(self).unwrap_or_default();
         names

@@ -173,6 +173,12 @@ fn validate_case(case: &str, profile: Option<&Bound<'_, PyDict>>) -> PyResult<Ve
 
 type Issue = (String, String, String);
 
+/// indicator_names() -> the summary fields a batch can give as numbers
+#[pyfunction]
+fn indicator_names() -> Vec<String> {
+    railwatt_core::Summary::indicator_names()
+}
+
 /// override_target(path) -> (document, path within it): what an override path changes; a
 /// SpecError naming the path when it changes nothing.
 #[pyfunction]
@@ -306,6 +312,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(validate_case, m)?)?;
     m.add_function(wrap_pyfunction!(option_schemas, m)?)?;
     m.add_function(wrap_pyfunction!(override_target, m)?)?;
+    m.add_function(wrap_pyfunction!(indicator_names, m)?)?;
     m.add_function(wrap_pyfunction!(validate, m)?)?;
     m.add_function(wrap_pyfunction!(batch, m)?)?;
     m.add("SpecError", m.py().get_type::<SpecError>())?;

@@ -46,10 +46,21 @@ def load_train(train: str | Path | Mapping[str, Any] | None = None) -> Loaded:
     loaded = _document("trains", train, library.DEFAULT_TRAIN, "train")
     base = Path(loaded.source).parent if not loaded.source.startswith("<") else Path.cwd()
     components = loaded.doc.get("components")
-    for comp in components.values() if isinstance(components, dict) else ():
+    for name, comp in components.items() if isinstance(components, dict) else ():
         eff = comp.get("efficiency") if isinstance(comp, dict) else None
         if isinstance(eff, dict) and "file" in eff:
-            comp["efficiency"] = read_efficiency_map(base / str(eff["file"]), str(eff.get("sheet", "efficiencymap")))
+            unknown = [k for k in eff if k not in ("file", "sheet", "unit")]
+            if unknown or not isinstance(eff["file"], str):
+                what = (
+                    f"unknown key '{unknown[0]}' (known: file, sheet, unit)"
+                    if unknown
+                    else "file: expected a file name"
+                )
+                raise SpecError([(loaded.source, f"components.{name}.efficiency", what)])
+            unit = eff.get("unit")
+            comp["efficiency"] = read_efficiency_map(
+                base / eff["file"], str(eff.get("sheet", "efficiencymap")), None if unit is None else str(unit)
+            )
     return loaded
 
 

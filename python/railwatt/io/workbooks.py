@@ -36,10 +36,19 @@ def _num(v: Any) -> bool:
     return isinstance(v, (int, float)) and not isinstance(v, bool)
 
 
-def read_efficiency_map(path: str | Path, sheet: str = "efficiencymap") -> dict[str, Any]:
+#: how the values of an efficiency workbook are given
+UNITS = ("percent", "per_unit")
+
+
+def read_efficiency_map(path: str | Path, sheet: str = "efficiencymap", unit: str | None = None) -> dict[str, Any]:
     """The efficiency map of a sheet as a spec ``{power_pu, speed_pu, values}``: the first row with
     numbers from column B on holds the speeds, the rows below with a number in column A the powers
-    and, to their right, the efficiencies. Percentages (values above 1.5) are converted."""
+    and, to their right, the efficiencies. ``unit``: ``percent`` or ``per_unit`` for every value;
+    without it, the efficiencies are per unit when every one is at most 1 and per cent when every
+    one is above 1 (a mix is an error naming the cells), and an axis is in per cent when it goes
+    beyond 1.5."""
+    if unit is not None and unit not in UNITS:
+        raise SpecError([(str(path), "unit", f"{unit!r}: use percent or per_unit")])
     ws = _open(path, sheet)
     f = str(path)
     rows = list(ws.iter_rows(values_only=True))
@@ -78,10 +87,28 @@ def read_efficiency_map(path: str | Path, sheet: str = "efficiencymap") -> dict[
         raise SpecError(issues)
 
     def scale(xs: list[float]) -> list[float]:
-        return [x / 100.0 for x in xs] if max(xs) > 1.5 else [float(x) for x in xs]
+        percent = unit == "percent" if unit is not None else max(xs) > 1.5
+        return [x / 100.0 for x in xs] if percent else [float(x) for x in xs]
 
-    flat = [v for line in values for v in line]
-    eta_scale = 100.0 if max(flat) > 1.5 else 1.0
+    if unit is not None:
+        eta_scale = 100.0 if unit == "percent" else 1.0
+    else:
+        above = [(r, c) for r, line in enumerate(values) for c, v in enumerate(line) if v > 1.0]
+        if above and len(above) < sum(len(line) for line in values):
+            cells = [_cell(ws, head + 1 + r, 2 + c) for r, c in above[:3]]
+            below = next((r, c) for r, line in enumerate(values) for c, v in enumerate(line) if v <= 1.0)
+            raise SpecError(
+                [
+                    (
+                        f,
+                        sheet,
+                        f"the efficiencies mix per-unit and per-cent values ({', '.join(cells)} "
+                        f"above 1, {_cell(ws, head + 1 + below[0], 2 + below[1])} at most 1): give the "
+                        "unit (efficiency: {file: ..., unit: percent or per_unit})",
+                    )
+                ]
+            )
+        eta_scale = 100.0 if above else 1.0
     return {
         "power_pu": scale(powers),
         "speed_pu": scale([float(s) for s in speeds]),
@@ -101,11 +128,15 @@ def read_scenario_workbook(path: str | Path) -> dict[str, Any]:
     comma-separated."""
     import openpyxl
 
+    from ..options import catalogue
+
     path = Path(path)
     try:
         wb = openpyxl.load_workbook(path, data_only=True)
-    except Exception as e:
+        formulas = openpyxl.load_workbook(path, data_only=False)
+    except Exception as e:  # openpyxl raises many kinds; the message is what matters
         raise SpecError([(str(path), "", f"not a readable XLSX workbook: {e}")]) from None
+    flags = {name for name, o in catalogue().items() if o.kind == "flag"}
     missing = [s for s in ("General_Inputs",) if s not in wb.sheetnames]
     if missing:
         raise SpecError(
@@ -116,6 +147,7 @@ def read_scenario_workbook(path: str | Path) -> dict[str, Any]:
         if sheet not in wb.sheetnames:
             continue
         ws = wb[sheet]
+        raw = list(formulas[sheet].iter_rows(values_only=True))
         fields = {}
         for r, row in enumerate(ws.iter_rows(values_only=True), start=1):
             if not row or row[0] is None or (r == 1 and str(row[0]).strip().lower() in ("field", "parameter", "name")):
@@ -125,10 +157,23 @@ def read_scenario_workbook(path: str | Path) -> dict[str, Any]:
             if not isinstance(row[0], str):
                 issues.append((str(path), _cell(ws, r, 1), f"{row[0]!r} is not a field name"))
                 continue
+            given = raw[r - 1][1] if r - 1 < len(raw) and len(raw[r - 1]) > 1 else None
+            if value is None and isinstance(given, str) and given.startswith("="):
+                issues.append(
+                    (
+                        str(path),
+                        _cell(ws, r, 2),
+                        f"{key}: a formula without a saved value ({given}): "
+                        "open and save the workbook in Excel, or type the value",
+                    )
+                )
+                continue
             if key in ("standard_output", "formats") and isinstance(value, str):
                 value = [v.strip() for v in value.split(",") if v.strip()]
             elif isinstance(value, str) and value.strip().lower() in ("on", "off", "yes", "no", "true", "false"):
                 value = value.strip().lower() in ("on", "yes", "true")
+            elif key in flags and _num(value) and value in (0, 1):
+                value = bool(value)
             fields[key] = value
         doc[section] = fields
     if issues:

@@ -4,7 +4,10 @@ file where a good one was, nor a partial file that looks complete."""
 
 from __future__ import annotations
 
+import datetime
 import json
+import os
+import shutil
 from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Callable
@@ -27,7 +30,11 @@ def write_outputs(
     scenario: Scenario | None = None,
     progress: Callable[[str], None] | None = None,
 ) -> list[Path]:
-    """Writes the requested formats; returns the files written."""
+    """Writes the requested formats; returns the files written. The files are made in a hidden
+    staging folder inside ``out_dir``; only when all are complete are the files of the run that
+    wrote the folder before (named by its manifest) removed and the new ones moved in, the manifest
+    naming them last. An interrupted run leaves the previous run whole (and its staging folder,
+    removed by the next run); a folder never holds the files of two runs."""
     from .. import __version__
     from .tables import section_table, summary_table
 
@@ -36,6 +43,10 @@ def write_outputs(
     unknown = [f for f in formats if f not in FORMATS]
     if unknown:
         raise SpecError([("--format", unknown[0], f"unknown format (use {', '.join(FORMATS)})")])
+    for left in out.glob(".railwatt-run.partial-*") if out.is_dir() else ():
+        shutil.rmtree(left, ignore_errors=True)
+    # the files are made in the staging folder, then moved into the final one
+    final, out = out, out / f".railwatt-run.partial-{os.getpid()}"
     summary = summary_table(result, plan)
     sections = section_table(result, plan)
     inputs = {
@@ -81,4 +92,43 @@ def write_outputs(
 
             for name, draw in write_pngs(result, plan):
                 written.append(atomic(out / name, draw))
+    clear_previous_run(final)
+    moved = []
+    for f in written:
+        os.replace(f, final / f.name)
+        moved.append(final / f.name)
+    written = moved
+    shutil.rmtree(out, ignore_errors=True)
+    manifest = {
+        "railwatt_version": __version__,
+        "written_at": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
+        "inputs": result.inputs.sources,
+        "files": [{"name": f.name, "bytes": f.stat().st_size} for f in written],
+    }
+    atomic(final / MANIFEST, lambda p: Path(p).write_text(json.dumps(manifest, indent=2) + "\n"))
     return written
+
+
+#: the file that names every file of the run that wrote a folder; written last
+MANIFEST = "manifest.json"
+
+
+def clear_previous_run(out: Path) -> None:
+    """Removes the files of the run named by the folder's manifest (the manifest first) and the
+    temporary files an interrupted run left."""
+    if not out.is_dir():
+        return
+    manifest = out / MANIFEST
+    names: list[str] = []
+    if manifest.is_file():
+        try:
+            names = [str(f["name"]) for f in json.loads(manifest.read_text())["files"]]
+        except (ValueError, KeyError, TypeError):
+            names = []
+        manifest.unlink()
+    for name in names:
+        if "/" not in name and name not in (".", ".."):
+            (out / name).unlink(missing_ok=True)
+    for tmp in out.glob(".*.part*"):
+        if tmp.is_file():
+            tmp.unlink(missing_ok=True)

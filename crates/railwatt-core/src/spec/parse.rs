@@ -118,7 +118,9 @@ fn set_aside<T: DeserializeOwned>(v: &mut Value, path: &str, raw: &str) -> Optio
     // a wrong value, or a missing one (`path` then names the missing field): the first stand-in
     // that moves the parse past this field (a mapping may only move it into the field)
     let original = get_path_mut(v, path).map(|n| n.clone());
-    for candidate in stand_ins() {
+    // an unknown choice: the choices serde names come first
+    let choices = raw.strip_prefix("unknown variant `").and_then(|r| r.split_once('`')).map(|(_, tail)| backticked(tail)).unwrap_or_default();
+    for candidate in choices.into_iter().take(1).map(Value::from).chain(stand_ins()) {
         if set_path(v, path, candidate).is_err() {
             break;
         }
@@ -127,15 +129,17 @@ fn set_aside<T: DeserializeOwned>(v: &mut Value, path: &str, raw: &str) -> Optio
             _ => return Some(SetAside::StandIn),
         }
     }
-    match original {
-        Some(o) => {
-            let _ = set_path(v, path, o);
-        }
-        None => {
-            remove_path(v, path);
-        }
+    // no stand-in fits: leave the field out if it may be left out, else take out the whole entry
+    // if it sits in a mapping (a component of an unknown kind, say)
+    remove_path(v, path);
+    match first_issue::<T>("", v) {
+        Some((i, m)) if i.path == path && m.starts_with("missing field") => {}
+        _ if original.is_some() => return Some(SetAside::StandIn),
+        _ => {}
     }
-    // no stand-in fits (a tag, say): take the whole entry out if it sits in a mapping
+    if let Some(o) = original {
+        let _ = set_path(v, path, o);
+    }
     let (parent, _) = split_last_key(path)?;
     (!parent.is_empty() && remove_path(v, parent)).then_some(SetAside::Removed)
 }

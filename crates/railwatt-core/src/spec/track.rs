@@ -85,6 +85,10 @@ impl TrackRow {
 
 /// Tolerance on the consistency of timetable columns, s.
 pub const TIME_TOLERANCE_S: f64 = 1.0;
+/// The longest track, km: a longer one cannot be meant (distances given in metres, say).
+pub const MAX_TRACK_KM: f64 = 20_000.0;
+/// The steepest gradient the heights may give, per mille (profiles are held to the same).
+pub const MAX_GRADIENT_PERMILLE: f64 = 100.0;
 
 impl TrackSpec {
     pub fn validate(&self, is: &mut Issues) {
@@ -99,6 +103,28 @@ impl TrackSpec {
         let last = rows.len() - 1;
         if !rows[last].is_stop() {
             is.push(format!("rows[{last}].stop"), "the last row must be a station (give its name)");
+        }
+        let length_km = rows[last].distance_km - rows[0].distance_km;
+        if length_km.is_finite() && length_km > MAX_TRACK_KM {
+            is.push(
+                format!("rows[{last}].distance_km"),
+                format!("the track is {length_km:.0} km long: more than the {MAX_TRACK_KM:.0} km a track may be (distances are in km)"),
+            );
+        }
+        let mut last_height: Option<(usize, f64, f64)> = None;
+        for (i, r) in rows.iter().enumerate() {
+            if let Some(h) = r.height_m.filter(|h| h.is_finite()) {
+                if let Some((j, d0, h0)) = last_height {
+                    let g = (h - h0) / (r.distance_km - d0);
+                    if g.is_finite() && g.abs() > MAX_GRADIENT_PERMILLE {
+                        is.push(
+                            format!("rows[{i}].height_m"),
+                            format!("{g:.0} per mille from row {j}: steeper than the {MAX_GRADIENT_PERMILLE:.0} per mille a line may be (heights in m, distances in km)"),
+                        );
+                    }
+                }
+                last_height = Some((i, r.distance_km, h));
+            }
         }
         let mut prev_station: Option<usize> = None;
         for (i, r) in rows.iter().enumerate() {
