@@ -8,8 +8,8 @@ from typing import Any
 from . import _core, library
 from . import case as _case
 from .errors import SpecError
-from .io.documents import read_document, to_json
-from .io.inputs import load_profile, load_track, load_train
+from .io.documents import check_readable, read_document, to_json
+from .io.inputs import load_train
 from .scenario import load_scenario
 
 Issue = tuple[str, str, str]
@@ -19,8 +19,13 @@ def _kind_of(path: Path, doc: dict[str, Any]) -> str:
     if path.suffix.lower() in (".csv", ".xlsx", ".xls"):
         import pandas as pd
 
+        check_readable(path)
         try:
-            head = pd.read_csv(path, nrows=0) if path.suffix.lower() == ".csv" else pd.read_excel(path, nrows=0)
+            head = (
+                pd.read_csv(path, nrows=0, comment="#", skipinitialspace=True)
+                if path.suffix.lower() == ".csv"
+                else pd.read_excel(path, nrows=0)
+            )
         except Exception:  # any reader failure: not a table we know
             head = None
         if head is not None and "time_s" in head.columns:
@@ -59,17 +64,18 @@ def validate_path(path: str | Path) -> tuple[list[Issue], str]:
     try:
         doc = read_document(p) if p.suffix.lower() in (".yaml", ".yml", ".json") else {}
         kind = _kind_of(p, doc)
+        # a train, a track or a profile is checked as a run of it checks it: through the case, with
+        # the library's defaults for the rest (a train with its own topology)
         if kind == "train":
-            return _issues("train", load_train(p).doc, src), kind
+            return _case.validate(_case.build(train=p, profile=library.DEFAULT_PROFILE)), kind
         if kind == "topology":
             name = _topology_train(doc)
             train = to_json(load_train(name).doc)
             return _issues("topology", doc, src, train), f"{kind} (block data checked with the train {name})"
         if kind == "track":
-            return _issues("track", load_track(p).doc, src), kind
+            return _case.validate(_case.build(track=p)), kind
         if kind == "profile":
-            prof = load_profile(p).doc
-            return _issues("profile", {k: [float(x) for x in v] for k, v in prof.items()}, src), kind
+            return _case.validate(_case.build(profile=p)), kind
         if kind == "scenario":
             return _case.validate(load_scenario(p).case()), kind
         return [

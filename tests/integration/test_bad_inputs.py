@@ -95,6 +95,11 @@ def test_pipes_and_devices_are_not_read(tmp_path):
     zero = tmp_path / "zero.yaml"
     zero.symlink_to("/dev/zero")
     refused(railwatt_cli("validate", str(zero)), "not a regular file")
+    table = tmp_path / "pipe.csv"
+    os.mkfifo(table)
+    refused(railwatt_cli("validate", str(table)), "not a regular file")
+    refused(railwatt_cli("simulate", "--profile", str(table)), "not a regular file")
+    refused(railwatt_cli("plan", "--track", str(table)), "not a regular file")
 
 
 @pytest.mark.parametrize(
@@ -262,3 +267,18 @@ def test_an_interrupted_run_never_mixes_two_runs(tmp_path):
     r = railwatt_cli("run", "--out", str(out), "--format", "json")
     assert r.returncode == 0, r.stderr
     assert sorted(p.name for p in out.iterdir()) == ["manifest.json", "summary.json"]
+
+
+def test_a_profile_of_centuries_is_refused(tmp_path):
+    f = tmp_path / "p.csv"
+    f.write_text("time_s,speed_kmh\n0,0\n10,30\n1e308,0\n")
+    refused(railwatt_cli("simulate", "--profile", str(f), "--json"), "time_s[2] (row 4)", "longer than")
+    refused(railwatt_cli("validate", str(f)), "time_s[2]", "longer than")
+
+
+def test_validate_reads_a_profile_as_simulate_does(tmp_path):
+    f = tmp_path / "p.csv"
+    f.write_text("# a measured run\ntime_s,speed_kmh\n0,0\n10,30\n20,0\n")
+    assert railwatt_cli("simulate", "--profile", str(f), "--json").returncode == 0
+    r = railwatt_cli("validate", str(f))
+    assert r.returncode == 0 and "a valid profile" in r.stdout, r.stdout + r.stderr

@@ -148,7 +148,14 @@ def test_an_interrupted_run_leaves_no_corrupt_output(tmp_path):
     p.wait(timeout=60)
     assert p.returncode == -signal.SIGKILL
     visible = sorted(f.name for f in out.iterdir() if not f.name.startswith("."))
-    assert visible == ["manifest.json", "results.xlsx", "sections.csv", "summary.json", "timeseries.csv", "timeseries.parquet"]
+    assert visible == [
+        "manifest.json",
+        "results.xlsx",
+        "sections.csv",
+        "summary.json",
+        "timeseries.csv",
+        "timeseries.parquet",
+    ]
     # every visible file is complete and readable
     import openpyxl
 

@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import SpecError
+from .documents import check_readable
 
 NUMERIC = ("time_s", "speed_kmh", "speed_mps", "position_m", "gradient_permille", "curve_radius_m")
 FLAGS = ("tunnel", "neutral_section", "electrified")
@@ -25,11 +26,12 @@ def read_profile(path: str | Path) -> dict[str, np.ndarray]:
 
     path = Path(path)
     f = str(path)
+    check_readable(path)
     try:
         if path.suffix.lower() in (".xlsx", ".xlsm", ".xls"):
             df = pd.read_excel(path)
         else:
-            df = pd.read_csv(path, comment="#", skipinitialspace=True)
+            df = pd.read_csv(path, comment="#", skipinitialspace=True, encoding="utf-8-sig")
     except FileNotFoundError:
         raise SpecError([(f, "", "file not found")]) from None
     except Exception as e:  # the readers raise many kinds; the message is what matters

@@ -11,7 +11,7 @@ import math
 from pathlib import Path
 
 from ..errors import SpecError
-from .documents import read_document
+from .documents import check_readable, read_document
 
 COLUMNS = (
     "stop",
@@ -41,11 +41,14 @@ def read_track(path: str | Path) -> dict[str, Any]:
         return doc
     import pandas as pd
 
+    check_readable(path)
     try:
         if suffix in (".xlsx", ".xlsm", ".xls"):
             df = pd.read_excel(path, dtype=object)
         else:
-            df = pd.read_csv(path, comment="#", skipinitialspace=True, dtype=object, keep_default_na=False)
+            df = pd.read_csv(
+                path, comment="#", skipinitialspace=True, dtype=object, keep_default_na=False, encoding="utf-8-sig"
+            )
     except FileNotFoundError:
         raise SpecError([(f, "", "file not found")]) from None
     except Exception as e:

@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import SpecError
+from .documents import check_readable
 
 
 def _cell(ws: Any, r: int, c: int) -> str:
@@ -21,6 +22,7 @@ def _open(path: str | Path, sheet: str) -> Any:
     import openpyxl
 
     path = Path(path)
+    check_readable(path)
     try:
         wb = openpyxl.load_workbook(path, data_only=True, read_only=False)
     except FileNotFoundError:
@@ -131,6 +133,7 @@ def read_scenario_workbook(path: str | Path) -> dict[str, Any]:
     from ..options import catalogue
 
     path = Path(path)
+    check_readable(path)
     try:
         wb = openpyxl.load_workbook(path, data_only=True)
         formulas = openpyxl.load_workbook(path, data_only=False)

@@ -75,7 +75,7 @@ def resolve(kind: str, name_or_path: str | Path) -> Path:
     """The file of a library item, or the user's own file."""
     s = str(name_or_path)
     p = Path(s).expanduser()
-    if p.is_file():
+    if p.exists() and not p.is_dir():  # the user's own (its reader refuses a pipe or a device)
         return p
     looks_like_path = ("/" in s) or ("\\" in s) or p.suffix != ""
     if not looks_like_path:

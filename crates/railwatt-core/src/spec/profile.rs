@@ -34,6 +34,7 @@ impl ProfileSpec {
     }
 
     pub fn validate(&self, is: &mut Issues) {
+        const MAX_DURATION_S: f64 = 7.0 * 24.0 * 3600.0;
         let n = self.time_s.len();
         if n < 2 {
             is.push("time_s", format!("a profile needs at least 2 samples, has {n}"));
@@ -49,6 +50,14 @@ impl ProfileSpec {
             } else if i > 0 && time_ok && *t <= self.time_s[i - 1] {
                 is.push(format!("time_s[{i}]"), format!("time goes backwards or stands still ({t} s after {} s)", self.time_s[i - 1]));
                 time_ok = false;
+            }
+        }
+        if let (true, Some(first), Some(last)) = (time_ok, self.time_s.first(), self.time_s.last()) {
+            if last - first > MAX_DURATION_S {
+                is.push(
+                    format!("time_s[{}]", n - 1),
+                    format!("the profile lasts {:.0} s: longer than the {MAX_DURATION_S:.0} s (a week) a run may last", last - first),
+                );
             }
         }
         for (i, v) in self.speed_mps.iter().enumerate() {
