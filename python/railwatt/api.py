@@ -27,7 +27,7 @@ def _build(train: Any, topology: Any, track: Any, profile: Any, options: dict[st
         topology=topology,
         track=track,
         profile=profile,
-        overrides=[*_option_overrides(options), *_case.parse_sets(overrides)],
+        overrides=[*_option_overrides(options), *_case.parse_sets(overrides, origin="overrides")],
     )
 
 

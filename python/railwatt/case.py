@@ -58,6 +58,16 @@ class Case:
         }
         return {k: d.source for k, d in docs.items() if d is not None}
 
+    def spec_json(self) -> str:
+        """:meth:`spec` as JSON text; a value that JSON cannot hold (NaN, a set, an object) is an
+        error naming the override that gave it."""
+        for path, value, origin in self.overrides:
+            try:
+                to_json(value)
+            except (TypeError, ValueError) as e:
+                raise SpecError([(origin, path, f"{value!r} is not a value a document can hold ({e})")]) from None
+        return to_json(self.spec())
+
     def profile_bytes(self) -> dict[str, bytes] | None:
         return profile_columns(self.profile.doc, self.profile.source) if self.profile else None
 
@@ -145,7 +155,7 @@ def read(refs: Mapping[str, Any], own: Any = None, overrides: Sequence[Override]
 def run(case: Case) -> RunResult:
     """Plans the case's track and simulates the plan, or simulates its profile as given."""
     try:
-        steps, plan_summary, names, data, summary, used = _core.run_case(to_json(case.spec()), case.profile_bytes())
+        steps, plan_summary, names, data, summary, used = _core.run_case(case.spec_json(), case.profile_bytes())
     except (_core.SpecError, _core.SimulationError) as e:
         raise _error(case, e) from None
     sim = SimulationResult(table(names, data), json.loads(summary), _inputs(case, json.loads(used)))
@@ -156,7 +166,7 @@ def run(case: Case) -> RunResult:
 def plan(case: Case, sample_s: float | None = None) -> PlanResult:
     """Plans the case's track (through the chain for the pantograph objective)."""
     try:
-        steps, samples, summary, warnings = _core.plan_case(to_json(case.spec()), sample_s)
+        steps, samples, summary, warnings = _core.plan_case(case.spec_json(), sample_s)
     except (_core.SpecError, _core.SimulationError) as e:
         raise _error(case, e) from None
     return plan_result(steps, summary, samples, warnings)
@@ -164,7 +174,7 @@ def plan(case: Case, sample_s: float | None = None) -> PlanResult:
 
 def validate(case: Case) -> list[tuple[str, str, str]]:
     """Every problem of the case, as (file, field path, message), without running it."""
-    issues = _core.validate_case(to_json(case.spec()), case.profile_bytes())
+    issues = _core.validate_case(case.spec_json(), case.profile_bytes())
     return [_located(case, d, p, m) for d, p, m in issues]
 
 

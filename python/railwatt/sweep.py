@@ -276,7 +276,11 @@ def variant(
     if refs.get("track") is None and refs.get("profile") is None:
         refs["track"] = library.DEFAULT_TRACK
     docs = _documents(refs, _case.own_topology([*base.overrides, *kept]))
-    return {"docs": docs, "overrides": [*base_overrides, *((p, to_json(v), o) for p, v, o in kept)]}
+    try:
+        axis_overrides = [(p, to_json(v), o) for p, v, o in kept]
+    except (TypeError, ValueError) as e:
+        raise SpecError([(where, "axes", f"a value a document cannot hold: {e}")]) from None
+    return {"docs": docs, "overrides": [*base_overrides, *axis_overrides]}
 
 
 def run_chunk(

@@ -5,7 +5,7 @@ import json
 from pathlib import Path
 
 import pytest
-from golden_cases import SIMULATED, key
+from golden_cases import LIBRARY_CASES, MODES, SIMULATED, key
 
 import railwatt
 
@@ -22,23 +22,8 @@ def assert_same(got: dict, want: dict, where: str) -> None:
             assert got[k] == v, f"{where}: {k}: {got[k]!r} != {v!r}"
 
 
-# (train, track, band of the net consumption in Wh per tonne-km): the bands and the published ranges
-# they are set around are in python/railwatt/library/trains/README.md.
-CASES = [
-    ("regional_emu_15kv", "regional_140", (15, 80)),
-    ("regional_emu_15kv_etransformer", "regional_140", (15, 80)),
-    ("regional_emu_15kv", "stgallen_wil", (10, 60)),
-    ("battery_emu_15kv", "stgallen_wil", (3, 60)),
-    ("high_speed_25kv", "high_speed_line", (20, 90)),
-    ("metro_750v", "yizhuang_metro", (15, 80)),
-    ("intercity_1500v", "vasteras_kolback", (10, 60)),
-    ("freight_traxx_15kv", "fribourg_bern_freight", (5, 40)),
-    ("tram_dlc_750v", "tram_line", (15, 90)),
-]
-
-
-@pytest.mark.parametrize("train,track,band", CASES)
-@pytest.mark.parametrize("mode", ["all-out", "reduced-speed", "coasting", "energy-optimal"])
+@pytest.mark.parametrize("train,track,band", LIBRARY_CASES)
+@pytest.mark.parametrize("mode", MODES)
 def test_library_train_runs(train, track, band, mode):
     r = railwatt.run(train=train, track=track, mode=mode)
     s = r.simulation.summary

@@ -50,7 +50,6 @@ def roots() -> list[Path]:
 
 DEFAULT_TRAIN = "regional_emu_15kv"
 DEFAULT_PROFILE = "regional_140_example"
-DEFAULT_TOPOLOGY = "T01"
 DEFAULT_TRACK = "regional_140"
 
 
