@@ -9,6 +9,7 @@ import json
 import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import yaml
@@ -17,6 +18,7 @@ from . import _core, library
 from .errors import SimulationError, SpecError
 from .io.documents import to_json
 from .io.inputs import Loaded, load_profile, load_topology, load_track, load_train, profile_columns, train_topology
+from .io.profile import data_row
 from .options import Override
 from .results import Inputs, PlanResult, RunResult, SimulationResult, plan_result, table
 
@@ -182,12 +184,12 @@ _INDEX = re.compile(r"^(\w+)\[(\d+)\]$")
 
 
 def _located(case: Case, doc: str, path: str, message: str) -> tuple[str, str, str]:
-    """A core issue with the profile's sample index as the row of its file (the header is row 1)."""
+    """A core issue with the profile's sample index as the row (line) of its file."""
     if doc == "profile" and case.profile is not None:
         doc = case.profile.source
         m = _INDEX.match(path)
         if m and doc.endswith((".csv", ".xlsx")):
-            path = f"{path} (row {int(m.group(2)) + 2})"
+            path = f"{path} (row {data_row(Path(doc), int(m.group(2)))})"
     return doc, path, message
 
 

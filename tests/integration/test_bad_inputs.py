@@ -271,8 +271,8 @@ def test_an_interrupted_run_never_mixes_two_runs(tmp_path):
 
 def test_a_profile_of_centuries_is_refused(tmp_path):
     f = tmp_path / "p.csv"
-    f.write_text("time_s,speed_kmh\n0,0\n10,30\n1e308,0\n")
-    refused(railwatt_cli("simulate", "--profile", str(f), "--json"), "time_s[2] (row 4)", "longer than")
+    f.write_text("# a measured run\n\ntime_s,speed_kmh\n0,0\n# a gap\n10,30\n1e308,0\n")
+    refused(railwatt_cli("simulate", "--profile", str(f), "--json"), "time_s[2] (row 7)", "longer than")
     refused(railwatt_cli("validate", str(f)), "time_s[2]", "longer than")
 
 
@@ -282,3 +282,16 @@ def test_validate_reads_a_profile_as_simulate_does(tmp_path):
     assert railwatt_cli("simulate", "--profile", str(f), "--json").returncode == 0
     r = railwatt_cli("validate", str(f))
     assert r.returncode == 0 and "a valid profile" in r.stdout, r.stdout + r.stderr
+
+
+def test_dwells_given_as_arrival_and_departure_are_kept(tmp_path):
+    import pandas as pd
+
+    track = pd.read_csv(resolve("tracks", "regional_140"))
+    assert track["stopping_time_min"].notna().sum() > 10
+    f = tmp_path / "t.csv"
+    track.assign(stopping_time_min=None).to_csv(f, index=False)
+    whole = railwatt.run().simulation.summary
+    emptied = railwatt.run(track=str(f)).simulation.summary
+    assert emptied["duration_s"] == whole["duration_s"]
+    assert emptied["energy_pantograph_net_kwh"] == pytest.approx(whole["energy_pantograph_net_kwh"], rel=1e-12)

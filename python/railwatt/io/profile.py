@@ -81,3 +81,24 @@ def profile_from_table(df: pd.DataFrame, file: str) -> dict[str, np.ndarray]:
     if "speed_kmh" in out:
         out["speed_mps"] = out.pop("speed_kmh") / 3.6
     return out
+
+
+def data_row(path: Path, index: int) -> int:
+    """The row of the file (1-based, as a spreadsheet counts) holding sample ``index``: the header
+    is the first row that is not a comment, and comment and blank lines are skipped as the reader
+    skips them. Read only when a message names a sample."""
+    if path.suffix.lower() != ".csv":
+        return index + 2
+    seen = -1  # the header
+    try:
+        with path.open(encoding="utf-8-sig", errors="replace") as f:
+            for line_no, line in enumerate(f, start=1):
+                text = line.strip()
+                if not text or text.startswith("#"):
+                    continue
+                if seen == index:
+                    return line_no
+                seen += 1
+    except OSError:
+        pass
+    return index + 2

@@ -78,8 +78,13 @@ impl TrackRow {
     pub fn is_electrified(&self) -> bool {
         self.electrified.unwrap_or(true)
     }
+    /// The dwell at this row, s: its stopping time, else its departure less its arrival.
     pub fn dwell_s(&self) -> f64 {
-        self.stopping_time_min.unwrap_or(0.0) * 60.0
+        match (self.stopping_time_min, self.arrival_s, self.departure_s) {
+            (Some(d), _, _) => d * 60.0,
+            (None, Some(a), Some(dep)) => (dep - a).max(0.0),
+            _ => 0.0,
+        }
     }
 }
 
