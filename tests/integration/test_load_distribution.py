@@ -38,3 +38,23 @@ def test_cli_switches():
     assert r.returncode == 0, r.stderr
     s = json.loads(r.stdout)
     assert s["traction_loss_saving_kwh"] > 0
+
+
+def test_drive_options_save_what_they_say_on_every_library_train():
+    """Load distribution (alone) chooses among every number of active groups, zero included, so it
+    never loses more than partial switch-off; and no demand (a planned coasting step carries a few
+    nW of rounding) switches every group off."""
+    for train, track in (
+        ("regional_emu_15kv", "regional_140"),
+        ("metro_750v", "yizhuang_metro"),
+        ("high_speed_25kv", "high_speed_line"),
+    ):
+        off = railwatt.run(train=train, track=track, partial_switch_off=True).simulation
+        dist = railwatt.run(train=train, track=track, load_distribution=True).simulation
+        for r in (off, dist):
+            assert_balanced(r.summary)
+            ts = r.timeseries
+            idle = ts["motor_p_in_kw"].abs() < 1e-6
+            assert idle.any() and (ts.loc[idle, "active_motors"] == 0.0).all(), train
+        assert dist.summary["traction_losses_kwh"] <= off.summary["traction_losses_kwh"] + 1e-9, train
+        assert off.summary["traction_loss_saving_kwh"] > 0, train

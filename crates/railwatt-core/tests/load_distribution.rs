@@ -38,12 +38,19 @@ fn switch_off_lowers_traction_losses_on_the_default_scenario() {
     assert!((off.summary.traction_loss_saving_kwh - (a - b)).abs() < 1e-9 * a);
     assert!(off.summary.energy_pantograph_net_kwh < all_on.summary.energy_pantograph_net_kwh);
     println!("traction losses: all on {a:.3} kWh, switch-off {b:.3} kWh, optimal {c:.3} kWh");
-    // no demand: all groups off
-    let pw = off.columns.get("power_electrodynamic_kw").unwrap();
-    let act = off.columns.get("active_motors").unwrap();
-    for i in 0..pw.len() {
-        if pw[i] == 0.0 {
-            assert_eq!(act[i], 0.0);
+    // no demand (below a millionth of the rated power): all groups off, with switch-off and with
+    // load distribution alone, which is never worse than switching off
+    let dist = run(&t, &topology("T01"), &prof, &with(false, true));
+    assert_balanced(&dist);
+    assert!(dist.summary.traction_losses_kwh <= b + 1e-12, "load distribution {} kWh", dist.summary.traction_losses_kwh);
+    for r in [&off, &dist] {
+        let pw = r.columns.get("power_electrodynamic_kw").unwrap();
+        let act = r.columns.get("active_motors").unwrap();
+        for i in 0..pw.len() {
+            // far below the rule's millionth of the rated power, and above the rounding of coasting
+            if pw[i].abs() <= 1e-6 {
+                assert_eq!(act[i], 0.0, "step {i}: {} kW", pw[i]);
+            }
         }
     }
     assert_eq!(all_on.columns.get("active_motors").unwrap()[0], 4.0);
@@ -113,8 +120,11 @@ proptest! {
 
     #[test]
     fn optimal_is_never_worse_than_switch_off(p in -2.6e6f64..2.6e6, w in 0.01f64..1.0) {
-        let (off, opt) = (Groups::new(true, false), Groups::new(true, true));
-        prop_assert!(opt.losses(p, w).0 <= off.losses(p, w).0 + 1e-9 * (1.0 + p.abs()));
+        let off = Groups::new(true, false);
+        // load distribution alone, and with switch-off
+        for opt in [Groups::new(false, true), Groups::new(true, true)] {
+            prop_assert!(opt.losses(p, w).0 <= off.losses(p, w).0 + 1e-9 * (1.0 + p.abs()));
+        }
     }
 }
 

@@ -74,6 +74,9 @@ const REFINE_STEPS: usize = 14;
 /// Shares scanned at run time for each number of active groups.
 const SCAN_STEPS: usize = 8;
 
+/// No demand: a shaft power below this share of the rated power of all groups.
+pub const NO_DEMAND: f64 = 1e-6;
+
 #[derive(Debug, Clone)]
 pub struct TractionGroups {
     pub motor: usize,
@@ -153,9 +156,15 @@ impl TractionGroups {
         (mo, io)
     }
 
+    /// Whether shaft power `p` is no demand: below a millionth of the rated power (a planned
+    /// coasting step carries a few nW of rounding, which must not keep a group on).
+    pub fn no_demand(&self, p: f64) -> bool {
+        p.abs() <= NO_DEMAND * self.p_span
+    }
+
     /// Fewest groups for the power and torque of eq. (51) (0 without demand).
     pub fn fewest(&self, p: f64, w_pu: f64) -> u32 {
-        if p == 0.0 {
+        if self.no_demand(p) {
             return 0;
         }
         let mut motors = (p.abs() / self.p_motor_max).ceil();
@@ -197,10 +206,13 @@ impl TractionGroups {
 
     /// The split this control chooses for shaft power `p` at normalised speed `w_pu`.
     pub fn choose(&self, mb: &Block, ib: &Block, p: f64, w_pu: f64) -> Split {
-        if p == 0.0 {
-            return if self.switch_off { Split::OFF } else { self.all_on(p) };
+        // switching off and load distribution both choose among the numbers of active groups, so
+        // that distributing the load never loses more than switching groups off
+        let choose_groups = self.switch_off || self.optimise;
+        if self.no_demand(p) {
+            return if choose_groups { Split::OFF } else { self.all_on(p) };
         }
-        let k_min = if self.switch_off { self.fewest(p, w_pu) } else { self.groups };
+        let k_min = if choose_groups { self.fewest(p, w_pu) } else { self.groups };
         let (mut best, mut best_cost) = self.best_equal(mb, ib, p, w_pu, k_min);
         if !self.optimise {
             return best;
