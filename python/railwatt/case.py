@@ -26,6 +26,12 @@ from .results import Inputs, PlanResult, RunResult, SimulationResult, plan_resul
 REFERENCES = ("train", "topology", "track", "profile")
 
 
+def is_reference(path: str) -> bool:
+    """Whether an override path names a document (``general_inputs.train``) rather than a field."""
+    head, _, name = path.partition(".")
+    return head == "general_inputs" and name in REFERENCES
+
+
 @dataclass
 class Case:
     """A run's inputs: its documents as read, and the overrides the core applies to them in order
@@ -114,10 +120,10 @@ def references(refs: Mapping[str, Any], overrides: Sequence[Override]) -> tuple[
     out = dict(refs)
     kept: list[Override] = []
     for path, value, origin in overrides:
-        head, _, name = path.partition(".")
-        if head != "general_inputs" or name not in REFERENCES:
+        if not is_reference(path):
             kept.append((path, value, origin))
             continue
+        name = path.partition(".")[2]
         out[name] = value
         other = {"track": "profile", "profile": "track"}.get(name)
         if other and value is not None:

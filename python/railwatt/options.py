@@ -33,23 +33,36 @@ class Option:
     help: str
 
 
-@functools.lru_cache(maxsize=1)
 def catalogue() -> dict[str, Option]:
     """Every option by name: the fields of the simulation and planner options, and the fields of
     their nested mappings (``storage_control``) by their own names."""
+    return _schemas()[0]
+
+
+def groups() -> dict[str, str]:
+    """The nested mappings of options by name, with their paths (``storage_control`` ->
+    ``options.storage_control``): given whole, such a mapping replaces the defaults of its fields."""
+    return _schemas()[1]
+
+
+@functools.lru_cache(maxsize=1)
+def _schemas() -> tuple[dict[str, Option], dict[str, str]]:
     out: dict[str, Option] = {}
+    nested: dict[str, str] = {}
     for part, schema in json.loads(_core.option_schemas()).items():
-        defs = schema.get("$defs", {})
-        _collect(out, part, schema, defs)
-    return out
+        _collect(out, nested, part, schema, schema.get("$defs", {}))
+    return out, nested
 
 
-def _collect(out: dict[str, Option], prefix: str, schema: dict[str, Any], defs: dict[str, Any]) -> None:
+def _collect(
+    out: dict[str, Option], nested: dict[str, str], prefix: str, schema: dict[str, Any], defs: dict[str, Any]
+) -> None:
     for name, prop in schema.get("properties", {}).items():
         ref = _deref(prop, defs)
         path = f"{prefix}.{name}"
         if ref.get("type") == "object":
-            _collect(out, path, ref, defs)
+            nested[name] = path
+            _collect(out, nested, path, ref, defs)
             continue
         help_text = " ".join((prop.get("description") or ref.get("description") or "").split())
         kind, choices = _kind(ref)
@@ -120,13 +133,11 @@ def overrides(options: Mapping[str, Any], origin: str = "options") -> list[Overr
     the case fields they set; a value of None leaves the option at its default."""
     out: list[Override] = []
     issues = []
-    nested = {p.rsplit(".", 1)[0]: p for p in (o.path for o in catalogue().values()) if p.count(".") > 1}
     for name, value in options.items():
         if value is None:
             continue
-        parent = next((n for n in nested if n.endswith(f".{name}")), None)
-        if parent is not None:  # a whole nested mapping (storage_control={...})
-            out.append((parent, dict(value) if isinstance(value, Mapping) else value, origin))
+        if name in groups():  # a whole nested mapping (storage_control={...})
+            out.append((groups()[name], dict(value) if isinstance(value, Mapping) else value, origin))
             continue
         try:
             out.append((find(name, origin).path, value, origin))

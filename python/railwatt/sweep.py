@@ -117,8 +117,7 @@ def load_sweep(path_or_dict: str | Path | dict[str, Any], force: bool = False) -
             if k not in AXIS_FIELDS:
                 issues.append((src, f"{p}.{k}", f"unknown field (known: {', '.join(AXIS_FIELDS)})"))
         path = ax["path"]
-        head, _, name = path.partition(".")
-        if not (head == "general_inputs" and name in _case.REFERENCES):
+        if not _case.is_reference(path):
             try:
                 _core.override_target(path)
             except _core.SpecError as e:

@@ -53,14 +53,10 @@ def test_a_latin1_file_is_refused_by_name(tmp_path):
     refused(railwatt_cli("simulate", "--train", str(f)), "not UTF-8 text")
 
 
-def test_a_byte_order_mark_is_read():
-    t = resolve("trains", "regional_emu_15kv").read_text()
-    path = Path(os.environ.get("TMPDIR", "/tmp")) / f"bom-{os.getpid()}.yaml"
-    path.write_bytes(b"\xef\xbb\xbf" + t.encode())
-    try:
-        assert railwatt_cli("validate", str(path)).returncode == 0
-    finally:
-        path.unlink()
+def test_a_byte_order_mark_is_read(tmp_path):
+    path = tmp_path / "bom.yaml"
+    path.write_bytes(b"\xef\xbb\xbf" + resolve("trains", "regional_emu_15kv").read_bytes())
+    assert railwatt_cli("validate", str(path)).returncode == 0
 
 
 @pytest.mark.parametrize(

@@ -6,7 +6,6 @@ fixed seed (RAILWATT_RANDOM_TESTS=1 draws new ones)."""
 
 from __future__ import annotations
 
-import copy
 import json
 import math
 import os
@@ -15,6 +14,7 @@ from typing import Any
 
 import pytest
 import yaml
+from mutations import HOW, mutated, paths
 
 from railwatt import cli, library, options
 from railwatt.io.inputs import load_track
@@ -44,36 +44,6 @@ NOT_VALUES = ["nan", "inf", "-inf", "x", "", "1e999", "[]", "{}"]
 EDGE_VALUES = ["-1", "0", "1e308"]
 
 
-def _paths(doc: Any, prefix: str = "") -> list[str]:
-    out: list[str] = []
-    if isinstance(doc, dict):
-        for k, v in doc.items():
-            p = f"{prefix}.{k}" if prefix else str(k)
-            out.append(p)
-            out += _paths(v, p)
-    elif isinstance(doc, list):
-        for i, v in enumerate(doc[:3]):
-            out.append(f"{prefix}[{i}]")
-            out += _paths(v, f"{prefix}[{i}]")
-    return out
-
-
-def _set(doc: Any, path: str, how: str, value: Any) -> None:
-    keys: list[Any] = [
-        int(k[1:]) if k.startswith("[") else k for k in path.replace("[", ".[").replace("]", "").split(".")
-    ]
-    node = doc
-    for k in keys[:-1]:
-        node = node[k]
-    last = keys[-1]
-    if how == "remove" and isinstance(node, dict):
-        del node[last]
-    elif how == "rename" and isinstance(node, dict):
-        node[f"{last}x"] = node.pop(last)
-    else:
-        node[last] = value
-
-
 def _documents() -> list[tuple[str, dict[str, Any]]]:
     docs = [(f"train {n}", yaml.safe_load(p.read_text())) for n, p in library.items("trains").items()]
     docs += [(f"track {n}", load_track(n).doc) for n in ("tram_line", "regional_140")]
@@ -83,12 +53,12 @@ def _documents() -> list[tuple[str, dict[str, Any]]]:
 
 def _file_cases(n: int) -> list[tuple[str, str, str, Any]]:
     rng = random.Random(SEED)
-    docs = _documents()
+    docs = list(DOCUMENTS.items())
     cases = []
     for _ in range(n):
         name, doc = rng.choice(docs)
-        path = rng.choice(_paths(doc))
-        cases.append((name, path, rng.choice(["remove", "rename", "set", "set"]), rng.choice(BAD_VALUES)))
+        path = rng.choice(paths(doc))
+        cases.append((name, path, rng.choice(HOW), rng.choice(BAD_VALUES)))
     return cases
 
 
@@ -106,10 +76,10 @@ def _flag_cases(values: list[str]) -> list[list[str]]:
 def _set_cases(n: int) -> list[list[str]]:
     rng = random.Random(SEED + 1)
     train = yaml.safe_load(library.resolve("trains", "regional_emu_15kv").read_text())
-    paths = [f"train.{p}" for p in _paths(train)] + [o.path for o in options.catalogue().values()]
-    paths += ["general_inputs.seasonx", "topology.blocks[99].kind", "track.rows[2].speed_limit_kmh", "x.y", ""]
+    targets = [f"train.{p}" for p in paths(train)] + [o.path for o in options.catalogue().values()]
+    targets += ["general_inputs.seasonx", "topology.blocks[99].kind", "track.rows[2].speed_limit_kmh", "x.y", ""]
     values = ["[x", "{a: 1", "nan", "-5", "1e308", "true", "maybe", "!!set {a}", "2020-01-01", "''", "[1, 2]"]
-    return [["simulate", "--set", f"{rng.choice(paths)}={rng.choice(values)}"] for _ in range(n)]
+    return [["simulate", "--set", f"{rng.choice(targets)}={rng.choice(values)}"] for _ in range(n)]
 
 
 def _run(argv: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:
@@ -130,14 +100,14 @@ def _judge(code: int, out: str, err: str, where: str) -> str:
     return "refused" if code == 2 else "accepted"
 
 
+DOCUMENTS = dict(_documents())
 FILE_CASES = _file_cases(200)
 
 
 @pytest.mark.parametrize("n", range(0, len(FILE_CASES), 25))
 def test_mutated_library_files(tmp_path, capsys, n):
     for name, path, how, value in FILE_CASES[n : n + 25]:
-        doc = copy.deepcopy(dict(_documents())[name])
-        _set(doc, path, how, value)
+        doc = mutated(DOCUMENTS[name], path, how, value)
         f = tmp_path / "input.yaml"
         f.write_text(yaml.safe_dump(doc))
         verdict = _judge(*_run(["validate", str(f)], capsys), f"{name}: {how} {path} = {value!r}")

@@ -67,8 +67,11 @@ pub fn simulate_recorded(model: &Model, traj: &Trajectory, record: bool) -> Resu
     let mut recorder = Recorder::new(ch, n, record);
     let mut ledger = Ledger::new(ch);
     let mut st = ch.new_state();
+    // the largest traction and braking forces adhesion allows, N
+    let veh = &model.vehicle;
+    let adhesion_n = (veh.adhesion_traction * veh.traction_mass * G, veh.adhesion_braking * veh.traction_mass * G);
     for i in 0..n {
-        let step = solve_step(model, traj, &mut st, i)?;
+        let step = solve_step(model, traj, &mut st, i, adhesion_n)?;
         recorder.record(&step, &st, ch, traj);
         ledger.book(&step, &st, ch, traj);
         ch.commit_storage(&mut st);
@@ -112,7 +115,7 @@ pub(crate) struct Step {
 }
 
 /// Solves step `i` of the trajectory through the chain.
-fn solve_step(model: &Model, traj: &Trajectory, st: &mut chain::State, i: usize) -> Result<Step> {
+fn solve_step(model: &Model, traj: &Trajectory, st: &mut chain::State, i: usize, adhesion_n: (f64, f64)) -> Result<Step> {
     let (veh, ch) = (&model.vehicle, &model.chain);
     let dt = traj.time_s[i + 1] - traj.time_s[i];
     let (v0, v1) = (traj.speed_mps[i], traj.speed_mps[i + 1]);
@@ -132,7 +135,7 @@ fn solve_step(model: &Model, traj: &Trajectory, st: &mut chain::State, i: usize)
     if ed_limited {
         f_ed = if vm > 0.0 { p_ed / vm } else { 0.0 };
     }
-    let (g_adh_t, g_adh_b) = (veh.adhesion_traction * veh.traction_mass * G, veh.adhesion_braking * veh.traction_mass * G);
+    let (g_adh_t, g_adh_b) = adhesion_n;
     let adhesion = match (f_ed >= 0.0, g_adh_t > 0.0, g_adh_b > 0.0) {
         (true, true, _) => f_ed / g_adh_t,
         (false, _, true) => -f_ed / g_adh_b,

@@ -5,7 +5,7 @@
 
 use super::parse::{parse_all, Parsed};
 use super::path::{is_within, join, set_path};
-use super::plan_options::{Mode, Objective, PlanOptions};
+use super::plan_options::PlanOptions;
 use super::{track::TrackSpec, SimulationOptions, TopologySpec, TrainSpec};
 use crate::error::{Error, Result, SpecIssue};
 use serde::{Deserialize, Serialize};
@@ -238,8 +238,41 @@ pub fn resolve<'a>(docs: CaseDocs<'a>, task: Task) -> Result<Case> {
         }
     }
 
+    match (task, docs.track) {
+        (Task::Simulate, Some(_)) => issues.push(SpecIssue::new("case", "track", "a simulation of a given profile takes no track")),
+        (Task::Plan | Task::PlanAndSimulate, None) => issues.push(SpecIssue::new("case", "track", "planning needs a track")),
+        _ => {}
+    }
+
+    // each document with its overrides applied (borrowed as given when it has none)
+    let mut part = |name: &'static str, base: Option<&'a Value>| -> Cow<'a, Value> {
+        let sets = by_part.get(name).map(Vec::as_slice).unwrap_or_default();
+        // a planned trajectory is exact: it is smoothed only when asked
+        let unsmoothed = name == "options"
+            && docs.track.is_some()
+            && base.is_none_or(|b| b.get("smoothing").is_none())
+            && sets.iter().all(|(_, r)| !r.starts_with("smoothing"));
+        if let (Some(b), true, false) = (base, sets.is_empty(), unsmoothed) {
+            return Cow::Borrowed(b);
+        }
+        let mut v = base.cloned().unwrap_or_else(|| Value::Object(Default::default()));
+        for (o, rest) in sets {
+            if rest.is_empty() {
+                v = o.value.clone();
+            } else if let Err(m) = set_path(&mut v, rest, o.value.clone()) {
+                issues.push(SpecIssue::new(origin(o), o.path.clone(), m));
+            }
+        }
+        if let (true, Value::Object(m)) = (unsmoothed, &mut v) {
+            m.insert("smoothing".into(), Value::from("none"));
+        }
+        Cow::Owned(v)
+    };
+    let plan: Parsed<PlanOptions> = parse_all("plan_options", &part("plan_options", docs.plan_options));
+    // the chain is needed to simulate, and to plan through it (the pantograph objective)
+    let needs_chain = task != Task::Plan || plan.value.as_ref().is_some_and(crate::planned_through_chain);
+
     // the topology: the one named for the case, else the train's own
-    let needs_chain = task != Task::Plan || plan_through_chain(docs, &by_part);
     let own_name = docs.train_topology.and_then(|t| t.get("name")).or_else(|| docs.train.get("topology")).and_then(Value::as_str).map(str::to_string);
     let (topology, topology_doc) = match (docs.topology, docs.train_topology) {
         (Some(t), _) => {
@@ -252,6 +285,10 @@ pub fn resolve<'a>(docs: CaseDocs<'a>, task: Task) -> Result<Case> {
         (None, Some(own)) => (Some(own), "train_topology"),
         (None, None) => (None, "topology"),
     };
+    let train: Parsed<TrainSpec> = parse_all("train", &part("train", Some(docs.train)));
+    let topo: Option<Parsed<TopologySpec>> = if needs_chain { topology.map(|t| parse_all("topology", &part("topology", Some(t)))) } else { None };
+    let track: Option<Parsed<TrackSpec>> = docs.track.map(|t| parse_all("track", &part("track", Some(t))));
+    let opts: Parsed<SimulationOptions> = parse_all("options", &part("options", docs.options));
     if topology.is_none() && needs_chain {
         let m = match &own_name {
             Some(n) => format!("the train names the topology '{n}', which was not given with it"),
@@ -259,43 +296,6 @@ pub fn resolve<'a>(docs: CaseDocs<'a>, task: Task) -> Result<Case> {
         };
         issues.push(SpecIssue::new(src("train"), "topology", m));
     }
-
-    match (task, docs.track) {
-        (Task::Simulate, Some(_)) => issues.push(SpecIssue::new("case", "track", "a simulation of a given profile takes no track")),
-        (Task::Plan | Task::PlanAndSimulate, None) => issues.push(SpecIssue::new("case", "track", "planning needs a track")),
-        _ => {}
-    }
-
-    let mut part = |name: &'static str, base: Option<&'a Value>| -> Cow<'a, Value> {
-        let sets = by_part.get(name).map(Vec::as_slice).unwrap_or_default();
-        let unsmoothed = name == "options" && docs.track.is_some() && sets.iter().all(|(_, r)| !r.starts_with("smoothing"));
-        let smoothing_given = base.is_some_and(|b| b.get("smoothing").is_some());
-        let (Some(base), true, false) = (base, sets.is_empty(), unsmoothed && !smoothing_given) else {
-            let mut v = base.cloned().unwrap_or_else(|| Value::Object(Default::default()));
-            for (o, rest) in sets {
-                let r = if rest.is_empty() {
-                    v = o.value.clone();
-                    Ok(())
-                } else {
-                    set_path(&mut v, rest, o.value.clone())
-                };
-                if let Err(m) = r {
-                    issues.push(SpecIssue::new(origin(o), o.path.clone(), m));
-                }
-            }
-            // a planned trajectory is exact: it is smoothed only when asked
-            if let (true, Value::Object(m)) = (unsmoothed, &mut v) {
-                m.entry("smoothing").or_insert_with(|| Value::from("none"));
-            }
-            return Cow::Owned(v);
-        };
-        Cow::Borrowed(base)
-    };
-    let train: Parsed<TrainSpec> = parse_all("train", &part("train", Some(docs.train)));
-    let topo: Option<Parsed<TopologySpec>> = if needs_chain { topology.map(|t| parse_all("topology", &part("topology", Some(t)))) } else { None };
-    let track: Option<Parsed<TrackSpec>> = docs.track.map(|t| parse_all("track", &part("track", Some(t))));
-    let opts: Parsed<SimulationOptions> = parse_all("options", &part("options", docs.options));
-    let plan: Parsed<PlanOptions> = parse_all("plan_options", &part("plan_options", docs.plan_options));
     let doc_src = |part: &str| match part {
         "topology" => src(topology_doc),
         other => src(other),
@@ -346,20 +346,4 @@ fn origin(o: &Override) -> String {
     } else {
         o.origin.clone()
     }
-}
-
-/// Whether the plan goes through the chain (the energy-optimal mode's pantograph objective), read
-/// from the planner options as given and changed, before they are checked.
-fn plan_through_chain(docs: CaseDocs<'_>, by_part: &BTreeMap<&str, Vec<(&Override, &str)>>) -> bool {
-    let mut v = docs.plan_options.cloned().unwrap_or_else(|| Value::Object(Default::default()));
-    for (o, rest) in by_part.get("plan_options").map(Vec::as_slice).unwrap_or_default() {
-        if rest.is_empty() {
-            v = o.value.clone();
-        } else {
-            let _ = set_path(&mut v, rest, o.value.clone()); // a bad path is reported by the resolver
-        }
-    }
-    let mode = v.get("mode").cloned().and_then(|x| serde_json::from_value::<Mode>(x).ok());
-    let objective = v.get("objective").cloned().and_then(|x| serde_json::from_value::<Objective>(x).ok());
-    mode == Some(Mode::EnergyOptimal) && objective == Some(Objective::Pantograph)
 }
