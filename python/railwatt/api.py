@@ -42,8 +42,8 @@ def simulate(
     ``options``: any simulation option by name: ``season`` (``summer``, ``winter``,
     ``autumn-spring``), ``smoothing`` (``auto``, ``none`` or a window in s), ``partial_switch_off``,
     ``load_distribution``, ``storage`` (``auto``, ``none``, ``battery``, ``dlc``, ``both``),
-    ``storage_control`` or its fields (``a_split``, ``t_split``, ``priority``,
-    ``charge_target_soc``, ``charge_max_power_kw``), ``auxiliary_connection``."""
+    ``storage_control`` or its fields (``charge_sustaining``, ``a_split``, ``t_split``,
+    ``priority``, ``charge_target_soc``, ``charge_max_power_kw``), ``auxiliary_connection``."""
     prof = profile if profile is not None else library.DEFAULT_PROFILE
     return _case.run(_build(train, topology, None, prof, options, overrides)).simulation
 

@@ -27,18 +27,20 @@ def _summary_text(s: dict[str, Any], sources: dict[str, str]) -> str:
         ("pantograph, consumed", "energy_pantograph_consumed_kwh"),
         ("pantograph, regenerated", "energy_pantograph_regenerated_kwh"),
         ("pantograph, net", "energy_pantograph_net_kwh"),
+        ("  net, storage brought back", "energy_pantograph_net_corrected_kwh"),
+        ("unserved (no catenary)", "energy_unserved_kwh"),
         ("wheel, traction", "energy_wheel_traction_kwh"),
         ("wheel, braking", "energy_wheel_braking_kwh"),
         ("  electrodynamic brake", "energy_electrodynamic_brake_kwh"),
         ("  friction brake", "energy_friction_brake_kwh"),
         ("rheostat", "energy_rheostat_kwh"),
         ("auxiliaries (base, cooling, on-board)", "energy_auxiliary_kwh"),
-        ("unserved (neutral sections)", "energy_unserved_kwh"),
         ("losses in the chain", "losses_total_kwh"),
         ("  of which motors and inverters", "traction_losses_kwh"),
     ]
     for label, key in rows:
-        add(f"  {label:<38} {s[key]:10.2f}")
+        if s[key] is not None and (key != "energy_unserved_kwh" or s[key] > 0):
+            add(f"  {label:<38} {s[key]:10.2f}")
     add("")
     add("  losses per block                         kWh")
     for k, v in sorted(s["losses_kwh"].items(), key=lambda kv: -kv[1]):
@@ -49,6 +51,7 @@ def _summary_text(s: dict[str, Any], sources: dict[str, str]) -> str:
             f"  storage                in {s['energy_storage_charged_kwh']:.2f} kWh, out {s['energy_storage_discharged_kwh']:.2f} kWh,"
             f" losses {s['storage_losses_kwh']:.2f} kWh; SoC {s['soc_start']:.3f} -> {s['soc_end']:.3f} (lowest {s['soc_min']:.3f})"
         )
+        add(f"  stored energy change   {s['energy_storage_change_kwh']:.2f} kWh")
     if s["traction_loss_saving_kwh"] != 0.0:
         add(
             f"  switch-off / load distribution saves {s['traction_loss_saving_kwh']:.2f} kWh of motor and inverter losses"

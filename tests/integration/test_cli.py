@@ -39,7 +39,7 @@ def test_simulate_json_has_the_documented_keys():
     assert isinstance(s["losses_kwh"], dict) and "transformer" in s["losses_kwh"]
     for k, v in s.items():
         if k.startswith("energy_") and k.endswith("_kwh") and k != "energy_pantograph_net_kwh":
-            assert v >= 0, k
+            assert v is None or v >= 0, k
     assert s["energy_pantograph_net_kwh"] == pytest.approx(
         s["energy_pantograph_consumed_kwh"] - s["energy_pantograph_regenerated_kwh"]
     )

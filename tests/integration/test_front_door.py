@@ -26,6 +26,7 @@ VALUES: dict[str, Any] = {
     "partial_switch_off": True,
     "load_distribution": True,
     "storage": "none",
+    "charge_sustaining": False,
     "a_split": 0.5,
     "t_split": 0.5,
     "priority": "battery",
@@ -50,7 +51,9 @@ COMMANDS = {"simulate": ("options",), "plan": ("options", "plan_options"), "run"
 
 def _flag(name: str, value: Any) -> list[str]:
     flag = f"--{name.replace('_', '-')}"
-    return [flag] if value is True else [flag, str(value)]
+    if isinstance(value, bool):
+        return [flag if value else f"--no-{flag[2:]}"]
+    return [flag, str(value)]
 
 
 def _cli_json(capsys: pytest.CaptureFixture[str], argv: list[str]) -> dict[str, Any]:

@@ -31,7 +31,7 @@ def test_battery_train_run_reports_storage():
         "battery_voltage_v",
         "battery_current_a",
         "battery_soc",
-        "battery_soc_wh",
+        "battery_soc_by_energy",
         "battery_limit",
         "battery_internal_loss_kw",
         "battery_converter_loss_kw",

@@ -156,15 +156,23 @@ pub fn plan_specs(
     if !is.is_empty() {
         return Err(Error::Spec(is.list));
     }
+    let storage = chain.map_or(spec::StorageChoice::Auto, |(_, so)| so.storage).carried_by(t);
     let map = match chain {
         Some((g, so)) if planned_through_chain(o) => {
-            let with_storage = !Model::compile(t, g, so)?.chain.storages.is_empty();
             let bare = spec::SimulationOptions { storage: spec::StorageChoice::None, ..so.clone() };
-            Some(planner::optimal::PantographMap::new(&Model::compile(t, g, &bare)?, with_storage)?)
+            Some(planner::optimal::PantographMap::new(&Model::compile(t, g, &bare)?, storage)?)
         }
         _ => None,
     };
-    planner::plan_with(&vehicle::Vehicle::from_spec(&t.vehicle), k, o, map.as_ref())
+    // off the wire: what the storage serves from its start state, at half the top speed
+    let off_wire_w = match (storage, chain) {
+        (false, _) => Some(0.0),
+        (true, Some((g, so))) if o.max_power_unelectrified_kw.is_none() && k.rows.iter().any(|r| !r.is_electrified()) => {
+            Some(Model::compile(t, g, so)?.chain.off_wire_power(0.5, 1.0))
+        }
+        (true, _) => None,
+    };
+    planner::plan_with(&vehicle::Vehicle::from_spec(&t.vehicle), k, o, map.as_ref(), off_wire_w)
 }
 
 /// Checks one document without running anything and returns every problem found: `kind` is

@@ -51,8 +51,10 @@ pub struct Summary {
     pub energy_auxiliary_base_kwh: f64,
     pub energy_cooling_kwh: f64,
     pub energy_onboard_battery_kwh: f64,
-    /// Demand that could not be served (traction or auxiliaries in a neutral section).
+    /// Demand that could not be served where there is no catenary (a neutral section or an
+    /// unelectrified stretch), and the part of it on unelectrified stretches.
     pub energy_unserved_kwh: f64,
+    pub energy_unserved_unelectrified_kwh: f64,
     /// Losses per block, by block id.
     pub losses_kwh: BTreeMap<String, f64>,
     pub losses_total_kwh: f64,
@@ -60,9 +62,9 @@ pub struct Summary {
     pub traction_losses_kwh: f64,
     pub traction_losses_all_on_kwh: f64,
     pub traction_loss_saving_kwh: f64,
-    /// Net pantograph energy per km.
+    /// Net pantograph energy per km (corrected for the storage's change where there is storage).
     pub wh_per_km: f64,
-    /// Net pantograph energy per tonne-km.
+    /// Net pantograph energy per tonne-km (corrected likewise).
     pub wh_per_tkm: f64,
     pub peak_pantograph_power_kw: f64,
     pub peak_regenerated_power_kw: f64,
@@ -77,12 +79,16 @@ pub struct Summary {
     /// Steps where the DC link could not absorb all electrodynamic braking (friction took more).
     pub ed_brake_limited_steps: usize,
     pub cooling_unconverged_steps: usize,
-    /// Storage: energy in and out at its terminals, losses inside it and in its converter, change
-    /// of the stored energy; SoC of the first storage unit at the start, the end, and its lowest.
+    /// Storage: energy in and out at its terminals, the losses inside it (its converter's are in
+    /// `losses_kwh`), the change of the stored energy (end less start, `None` without storage), and
+    /// the net pantograph energy plus what bringing the storage back to its start state through
+    /// the chain costs (see `simulate::restore`; `None` without storage or when it cannot be
+    /// brought back); SoC of the first storage unit at the start, the end, and its lowest.
     pub energy_storage_charged_kwh: f64,
     pub energy_storage_discharged_kwh: f64,
     pub storage_losses_kwh: f64,
-    pub storage_stored_change_kwh: f64,
+    pub energy_storage_change_kwh: Option<f64>,
+    pub energy_pantograph_net_corrected_kwh: Option<f64>,
     pub soc_start: Option<f64>,
     pub soc_end: Option<f64>,
     pub soc_min: Option<f64>,
@@ -121,7 +127,11 @@ impl Summary {
 #[derive(Debug, Clone, Default, Serialize)]
 pub struct StorageSummary {
     pub id: String,
+    pub soc_start: f64,
     pub soc_end: f64,
+    /// Mean DC-side power while in use, kW: the rate at which it is brought back to its start
+    /// state for `energy_pantograph_net_corrected_kwh`.
+    pub mean_power_kw: f64,
 }
 
 #[derive(Debug, Clone, Default, Serialize)]

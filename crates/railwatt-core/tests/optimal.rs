@@ -346,13 +346,13 @@ fn the_pantograph_objective_credits_the_chain() {
         let t = train(tn);
         let k = track(kn);
         let (tj, gj) = (train_json(tn), topology_json(t.topology.as_deref().unwrap_or("T01")));
-        // net energy at the pantograph, less what the run leaves stored (a battery train may end
-        // with more or less charge than it started with)
+        // net energy at the pantograph with the storage brought back to its start state (a battery
+        // train may end with more or less charge than it started with)
         let run = |k: &railwatt_core::spec::track::TrackSpec, opts: &str| {
             let (p, r) = railwatt_core::plan_and_simulate_documents(&tj, &gj, &track_json(k), opts, "{}").unwrap();
             assert_balanced(&r);
             let mut s = r.summary;
-            s.energy_pantograph_net_kwh -= s.storage_stored_change_kwh;
+            s.energy_pantograph_net_kwh = s.energy_pantograph_net_corrected_kwh.unwrap_or(s.energy_pantograph_net_kwh);
             (p, s)
         };
         let (pp, sp) = run(&k, r#"{"mode": "energy-optimal", "objective": "pantograph"}"#);

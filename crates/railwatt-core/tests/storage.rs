@@ -46,8 +46,8 @@ fn storage_lowers_rheostat_and_net_energy_on_a_non_receptive_line() {
         assert_balanced(&r);
         let s = &r.summary;
         assert!(s.energy_rheostat_kwh < none.summary.energy_rheostat_kwh, "{choice:?}: rheostat {}", s.energy_rheostat_kwh);
-        // compared at equal stored energy: what the storage gave back beyond what it took counts
-        let net = s.energy_pantograph_net_kwh + s.storage_stored_change_kwh;
+        // compared at equal stored energy: the storage brought back to its start state
+        let net = s.energy_pantograph_net_corrected_kwh.unwrap();
         assert!(net < none.summary.energy_pantograph_net_kwh, "{choice:?}: net {net} vs {}", none.summary.energy_pantograph_net_kwh);
         assert!(s.energy_storage_charged_kwh > 0.0 && s.energy_storage_discharged_kwh > 0.0);
         // terminal energy = stored change + internal losses
@@ -61,11 +61,8 @@ fn storage_lowers_rheostat_and_net_energy_on_a_non_receptive_line() {
             .sum::<f64>()
             / 3600.0;
         let terminal = s.energy_storage_charged_kwh - s.energy_storage_discharged_kwh;
-        assert!(
-            (terminal - (s.storage_stored_change_kwh + internal)).abs() < 1e-6 * (1.0 + terminal.abs()),
-            "{terminal} vs {}",
-            s.storage_stored_change_kwh + internal
-        );
+        let stored = s.energy_storage_change_kwh.unwrap();
+        assert!((terminal - (stored + internal)).abs() < 1e-6 * (1.0 + terminal.abs()), "{terminal} vs {}", stored + internal);
     }
 }
 

@@ -92,6 +92,8 @@ def write_html(path: str, result: SimulationResult, plan: PlanResult | None, sec
         "distance_km",
         "duration_s",
         "energy_pantograph_net_kwh",
+        "energy_pantograph_net_corrected_kwh",
+        "energy_storage_change_kwh",
         "energy_pantograph_consumed_kwh",
         "energy_pantograph_regenerated_kwh",
         "energy_wheel_traction_kwh",
@@ -102,7 +104,7 @@ def write_html(path: str, result: SimulationResult, plan: PlanResult | None, sec
         "energy_unserved_kwh",
         "wh_per_km",
     ]
-    facts = "".join(f"<tr><th>{_html.escape(k)}</th><td>{s[k]:.3f}</td></tr>" for k in key)
+    facts = "".join(f"<tr><th>{_html.escape(k)}</th><td>{s[k]:.3f}</td></tr>" for k in key if s[k] is not None)
     table = sections.to_html(index=False, float_format=lambda x: f"{x:.3f}", classes="sections", border=0)
     warn = "".join(f"<li>{_html.escape(w)}</li>" for w in s["warnings"])
     src = result.inputs.sources

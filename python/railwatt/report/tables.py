@@ -141,8 +141,9 @@ def summary_table(result: SimulationResult, plan: PlanResult | None = None) -> p
             "traction_losses_all_on_kwh",
             "traction_loss_saving_kwh",
             "storage_losses_kwh",
-            "storage_stored_change_kwh",
         ):
+            if v is None:
+                continue
             add(k[:-4].replace("_", " ") if k.endswith("_kwh") else k, v, "kWh")
     for k, v in sorted(s["losses_kwh"].items()):
         add(f"losses {k}", v, "kWh")
@@ -158,12 +159,16 @@ def summary_table(result: SimulationResult, plan: PlanResult | None = None) -> p
     # comfort loads as the season's base auxiliary load, at the loads
     comfort = s["energy_auxiliary_base_kwh"]
     add("EN 50591 comfort functions (base auxiliary load, at the loads)", comfort, "kWh")
+    net = s["energy_pantograph_net_corrected_kwh"]
+    net = s["energy_pantograph_net_kwh"] if net is None else net
     add(
-        "EN 50591 traction with its auxiliaries (net pantograph energy less comfort)",
-        s["energy_pantograph_net_kwh"] - comfort,
+        "EN 50591 traction with its auxiliaries (net pantograph energy, storage brought back, less comfort)",
+        net - comfort,
         "kWh",
     )
     add("energy balance residual (pantograph)", s["energy_balance_residual"], "")
     add("energy balance residual (vehicle)", s["vehicle_balance_residual"], "")
+    for w in s["warnings"]:
+        add("warning", w)
     table: pd.DataFrame = pd.DataFrame(rows, columns=["quantity", "value", "unit"])
     return table

@@ -113,6 +113,9 @@ pub struct Chain {
     /// Storage units in order of priority, and the control of eqs. 44-49.
     pub storage_order: Vec<usize>,
     pub storage_control: crate::spec::StorageControl,
+    /// Restoring the storage after a run (see `simulate::restore`): each unit moves toward its
+    /// reference at most at its rate (W, DC side), whatever the demand; `None` in a run.
+    pub restoring: Option<Vec<f64>>,
     /// A step with the same inputs as the last one keeps its solution where solving it again
     /// would give the same (see [`Chain::solve_limited`]); off only to check that claim.
     pub reuse_repeated_steps: bool,

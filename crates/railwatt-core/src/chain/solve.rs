@@ -45,6 +45,9 @@ pub struct State {
     pub storage: Vec<UnitState>,
     pub storage_limits: Vec<Limits>,
     pub storage_out: Vec<Outcome>,
+    /// The reference state of charge of each unit under the catenary for the step (NaN: none),
+    /// set by the caller (see [`Chain::control_storage`]).
+    pub storage_reference: Vec<f64>,
     /// DC-link side power of each storage branch (+ charging), W.
     storage_dc: Vec<f64>,
 }
@@ -91,6 +94,7 @@ impl Chain {
             storage: self.storages.iter().map(|u| u.model.initial()).collect(),
             storage_limits: vec![Limits::default(); self.storages.len()],
             storage_out: vec![Outcome::default(); self.storages.len()],
+            storage_reference: vec![f64::NAN; self.storages.len()],
             storage_dc: vec![0.0; self.storages.len()],
         }
     }
@@ -388,9 +392,11 @@ impl Chain {
 
     /// Storage's share of the DC link (eqs. 44-49): regeneration charges it up to its limits; a
     /// demand under the catenary is covered in the shares `a_split` of the auxiliaries and `t_split`
-    /// of the traction; without catenary it covers all it can; below the target state of charge it
-    /// does not discharge under the catenary and charges from it within the charging power. Units in
-    /// order of priority.
+    /// of the traction; without catenary it covers all it can. Under the catenary a unit with a
+    /// reference state of charge spends only what lies above it and charges from the catenary
+    /// (within the charging power) only up to it: the step is sized to land on the reference, never
+    /// beyond, so the control settles there without a limit cycle. Units in order of priority.
+    /// When restoring (see [`Chain::restoring`]), each unit moves toward its reference at its rate.
     fn control_storage(&self, st: &mut State, dc_in: f64, neutral: bool, w_pu: f64, dt: f64) {
         let ctl: &StorageControl = &self.storage_control;
         let mut dc = dc_in;
@@ -409,30 +415,38 @@ impl Chain {
             let unit = &self.storages[u];
             let s0 = st.storage_dc[u];
             let lim = st.storage_limits[u];
-            let s_max = self.storage_dc(unit, lim.charge_w, w_pu);
-            let s_min = self.storage_dc(unit, -lim.discharge_w, w_pu);
+            let (p_lo, p_hi) = (-lim.discharge_w, lim.charge_w);
+            let s_max = self.storage_dc(unit, p_hi, w_pu);
+            let s_min = self.storage_dc(unit, p_lo, w_pu);
+            // the DC-side power that lands on the reference in this step
+            let r = st.storage_reference[u];
+            let reach = (!neutral && r.is_finite()).then(|| {
+                let p = unit.model.power_to_reach(&st.storage[u], r, dt).clamp(p_lo, p_hi);
+                self.storage_dc(unit, p, w_pu)
+            });
             let mut s = s0;
-            // below its target under the catenary, the storage keeps its charge for where it is needed
-            let below_target = !neutral && ctl.charge_target_soc.map(|t| unit.model.soc(&st.storage[u]) < t).unwrap_or(false);
-            if dc < 0.0 {
+            if let (Some(rates), Some(reach)) = (&self.restoring, reach) {
+                s = reach.clamp(s0 - rates[u], s0 + rates[u]);
+            } else if dc < 0.0 {
                 let take = (-dc).min(s_max - s0).max(0.0);
                 s = s0 + take;
                 dc += take;
-            } else if want > 0.0 && !below_target {
-                let give = want.min(s0 - s_min).max(0.0);
+            } else if want > 0.0 {
+                let floor = reach.map_or(s_min, |x| x.max(s_min));
+                let give = want.min(s0 - floor).max(0.0);
                 s = s0 - give;
                 want -= give;
                 dc -= give;
             }
-            if let Some(target) = ctl.charge_target_soc {
-                if budget > 0.0 && s >= s0 && unit.model.soc(&st.storage[u]) < target {
-                    let extra = budget.min(s_max - s).max(0.0);
+            if let Some(reach) = reach {
+                if self.restoring.is_none() && budget > 0.0 && s >= s0 && reach > s {
+                    let extra = budget.min(reach - s).min(s_max - s).max(0.0);
                     s += extra;
                     budget -= extra;
                 }
             }
             if s != s0 {
-                let p = self.invert_storage(unit, s, -lim.discharge_w, lim.charge_w, w_pu);
+                let p = self.invert_storage(unit, s, p_lo, p_hi, w_pu);
                 self.set_storage(st, u, p, s, dt);
             }
         }
@@ -444,6 +458,25 @@ impl Chain {
             Some(b) => b.invert(s, lo, hi, w_pu),
             None => s.clamp(lo, hi),
         }
+    }
+
+    /// The largest electrodynamic power at the wheel (W) that the storage serves without a
+    /// catenary from its start state, at normalised motor speed `w_pu` over a step of `dt`, with
+    /// nothing left unserved (0 without storage, or when the auxiliaries alone are too much).
+    pub fn off_wire_power(&self, w_pu: f64, dt: f64) -> f64 {
+        if self.storages.is_empty() {
+            return 0.0;
+        }
+        let mut st = self.new_state();
+        let mut served = |p: f64| self.solve(&mut st, p, w_pu, true, dt) && st.unserved_w <= 1e-6 * (1.0 + p);
+        let hi: f64 = self.storages.iter().map(|u| u.model.limits(&u.model.initial(), dt).discharge_w).sum();
+        if !served(0.0) {
+            return 0.0;
+        }
+        if served(hi) {
+            return hi;
+        }
+        crate::numeric::bisect(0.0, hi, 1e-6 * hi, 100, served)
     }
 
     /// Makes the storage outcome of the solved step the new state.

@@ -416,6 +416,7 @@ fn order(train: &TrainSpec, topology: &TopologySpec, tree: Tree, data: BlockData
         traction: None,
         storage_order: (0..storages.len()).collect(),
         storage_control: Default::default(),
+        restoring: None,
         reuse_repeated_steps: true,
         storages,
         dc_traction_child,

@@ -99,14 +99,16 @@ pub fn compile_track(track: &TrackSpec) -> Result<Line> {
     Ok(Line::new(track))
 }
 
-/// Plans a whole track.
+/// Plans a whole track for the vehicle alone (off the wire, traction as its effort curve allows).
 pub fn plan(veh: &Vehicle, track: &TrackSpec, opts: &PlanOptions) -> Result<Plan> {
-    plan_with(veh, track, opts, None)
+    plan_with(veh, track, opts, None, None)
 }
 
 /// Plans a whole track; `pantograph`: the train's chain tabulated for the energy-optimal mode's
-/// pantograph objective.
-pub fn plan_with(veh: &Vehicle, track: &TrackSpec, opts: &PlanOptions, pantograph: Option<&PantographMap>) -> Result<Plan> {
+/// pantograph objective; `off_wire_w`: the largest traction power at the wheel where there is no
+/// catenary, W, as the train's storage serves it (0 without storage; `None`: the effort curve
+/// alone). The option `max_power_unelectrified_kw` overrides it.
+pub fn plan_with(veh: &Vehicle, track: &TrackSpec, opts: &PlanOptions, pantograph: Option<&PantographMap>, off_wire_w: Option<f64>) -> Result<Plan> {
     let line = compile_track(track)?;
     let mut is = Issues::new("plan_options");
     opts.validate(&mut is);
@@ -131,7 +133,7 @@ pub fn plan_with(veh: &Vehicle, track: &TrackSpec, opts: &PlanOptions, pantograp
         a_max: a_c,
         b: b_c,
         remotor_fraction: opts.remotor_fraction,
-        p_max_unelectrified: opts.max_power_unelectrified_kw.map(|p| p * 1e3).unwrap_or(f64::INFINITY),
+        p_max_unelectrified: opts.max_power_unelectrified_kw.map(|p| p * 1e3).or(off_wire_w).unwrap_or(f64::INFINITY),
     };
     let name = |i: usize| track.rows[i].stop.clone().unwrap_or_default();
     // every section: its grid and the all-out drive, the fastest possible
@@ -151,12 +153,15 @@ pub fn plan_with(veh: &Vehicle, track: &TrackSpec, opts: &PlanOptions, pantograp
         let grid = SectionGrid::new(&line, veh, sa, sb, opts.max_step_m);
         let (env, all_out) = driver.all_out(&grid);
         if let Some(x) = all_out.stalled_at {
-            return Err(Error::Simulation(format!(
-                "section {} -> {}: the train cannot move on at km {:.3} (gradient too steep for its traction)",
-                name(ia),
-                name(ib),
-                x / 1e3
-            )));
+            let k = grid.s.partition_point(|&s| s <= x).saturating_sub(1).min(grid.steps() - 1);
+            let why = if grid.electrified[k] {
+                "gradient too steep for its traction"
+            } else if driver.p_max_unelectrified > 0.0 {
+                "no catenary here, and too little traction power off the wire (max_power_unelectrified_kw)"
+            } else {
+                "no catenary here and no traction without it: the train carries no storage that serves it"
+            };
+            return Err(Error::Simulation(format!("section {} -> {}: the train cannot move on at km {:.3} ({why})", name(ia), name(ib), x / 1e3)));
         }
         secs.push(Section { ia, ib, sa, sb, grid, env, all_out, scheduled: track.scheduled_s(ia, ib) });
     }

@@ -9,6 +9,8 @@ use crate::spec::topology::NodeKind;
 use crate::spec::Season;
 
 const J_PER_KWH: f64 = 3.6e6;
+/// A change of a unit's state of charge above this is named in the warnings.
+const SOC_CHANGE_WARNING: f64 = 0.01;
 
 /// What the steps booked, J unless named otherwise.
 pub(crate) struct Ledger {
@@ -30,6 +32,8 @@ pub(crate) struct Ledger {
     obb: f64,
     rheostat: f64,
     unserved: f64,
+    /// Of which on stretches without catenary (the rest in neutral sections).
+    unserved_unelectrified: f64,
     ed: f64,
     traction_loss: f64,
     traction_loss_all_on: f64,
@@ -39,6 +43,8 @@ pub(crate) struct Ledger {
     st_discharged: f64,
     st_loss: f64,
     st_stored: f64,
+    /// Per unit: the DC-side energy through it and the time it was in use (J, s).
+    st_use: Vec<(f64, f64)>,
     soc0: Option<f64>,
     soc_min: f64,
     /// Work of the wheel force, of its magnitude, and of gradient, resistance and curves.
@@ -91,6 +97,7 @@ impl Ledger {
             obb: 0.0,
             rheostat: 0.0,
             unserved: 0.0,
+            unserved_unelectrified: 0.0,
             ed: 0.0,
             traction_loss: 0.0,
             traction_loss_all_on: 0.0,
@@ -99,6 +106,7 @@ impl Ledger {
             st_discharged: 0.0,
             st_loss: 0.0,
             st_stored: 0.0,
+            st_use: vec![(0.0, 0.0); ch.storages.len()],
             soc0,
             soc_min: soc0.unwrap_or(0.0),
             w_wheel: 0.0,
@@ -139,6 +147,11 @@ impl Ledger {
             } else {
                 self.st_discharged -= p_t * dt;
             }
+            if p_t != 0.0 {
+                let dc = unit.converter.map_or(p_t, |c| st.p_out[c]);
+                self.st_use[u].0 += dc.abs() * dt;
+                self.st_use[u].1 += dt;
+            }
             self.st_loss += o.loss_w * dt;
             self.st_stored += o.stored_j;
             if u == 0 {
@@ -160,6 +173,9 @@ impl Ledger {
         self.obb += self.p_obb * dt;
         self.rheostat += st.rheostat_w * dt;
         self.unserved += st.unserved_w * dt;
+        if !traj.electrified[i] {
+            self.unserved_unelectrified += st.unserved_w * dt;
+        }
         self.ed += s.p_ed * dt;
         if s.p_pant >= 0.0 {
             self.pant_pos += s.p_pant * dt;
@@ -185,6 +201,11 @@ impl Ledger {
         self.max_adhesion = self.max_adhesion.max(s.adhesion);
     }
 
+    /// Each storage unit's mean DC-side power while in use, W (0 for one never used).
+    pub fn storage_rates_w(&self) -> Vec<f64> {
+        self.st_use.iter().map(|&(e, t)| if t > 0.0 { e / t } else { 0.0 }).collect()
+    }
+
     /// Ends the unserved run in progress, if any, at sample `i`.
     fn close_unserved(&mut self, traj: &Trajectory, i: usize) {
         if let Some((t0, x0, e)) = self.unserved_run.take() {
@@ -195,8 +216,9 @@ impl Ledger {
 
 impl Summary {
     /// The summary of a run from its ledger: totals in kWh, indicators, the balance residuals and
-    /// the warnings. `st`: the chain's state after the last step.
-    pub(crate) fn from_ledger(mut l: Ledger, model: &Model, traj: &Trajectory, st: &State) -> Summary {
+    /// the warnings. `st`: the chain's state after the last step; `restore_j`: the pantograph energy
+    /// that brings the storage back to its start state (`None`: it cannot be brought back).
+    pub(crate) fn from_ledger(mut l: Ledger, model: &Model, traj: &Trajectory, st: &State, restore_j: Option<f64>) -> Summary {
         let (veh, ch) = (&model.vehicle, &model.chain);
         let n = traj.steps();
         l.close_unserved(traj, n);
@@ -226,10 +248,19 @@ impl Summary {
         }
         s.energy_storage_charged_kwh = l.st_charged * k;
         s.energy_storage_discharged_kwh = l.st_discharged * k;
-        s.storage_stored_change_kwh = l.st_stored * k;
-        let conv_loss: f64 = ch.storages.iter().filter_map(|u| u.converter).map(|c| l.loss_j[c]).sum();
-        s.storage_losses_kwh = (l.st_loss + conv_loss) * k;
-        s.storage = ch.storages.iter().enumerate().map(|(u, unit)| StorageSummary { id: unit.id.clone(), soc_end: unit.model.soc(&st.storage[u]) }).collect();
+        s.storage_losses_kwh = l.st_loss * k;
+        let rates = l.storage_rates_w();
+        s.storage = ch
+            .storages
+            .iter()
+            .enumerate()
+            .map(|(u, unit)| StorageSummary {
+                id: unit.id.clone(),
+                soc_start: unit.model.soc(&unit.model.initial()),
+                soc_end: unit.model.soc(&st.storage[u]),
+                mean_power_kw: rates[u] * 1e-3,
+            })
+            .collect();
         let (v_first, v_last) = (traj.speed_mps[0], traj.speed_mps[n]);
         let de_kin = 0.5 * veh.mass_eff * (v_last * v_last - v_first * v_first);
         let distance = traj.position_m[n] - traj.position_m[0];
@@ -248,6 +279,7 @@ impl Summary {
         s.energy_onboard_battery_kwh = l.obb * k;
         s.energy_auxiliary_kwh = (l.aux_base + l.cooling + l.obb) * k;
         s.energy_unserved_kwh = l.unserved * k;
+        s.energy_unserved_unelectrified_kwh = l.unserved_unelectrified * k;
         let mut loss_total = 0.0;
         for &i in &l.blocks {
             s.losses_kwh.insert(ch.nodes[i].id.clone(), l.loss_j[i] * k);
@@ -257,7 +289,12 @@ impl Summary {
         s.traction_losses_kwh = l.traction_loss * k;
         s.traction_losses_all_on_kwh = l.traction_loss_all_on * k;
         s.traction_loss_saving_kwh = (l.traction_loss_all_on - l.traction_loss) * k;
-        s.wh_per_km = if distance > 0.0 { s.energy_pantograph_net_kwh * 1e3 / s.distance_km } else { 0.0 };
+        if !ch.storages.is_empty() {
+            s.energy_storage_change_kwh = Some(l.st_stored * k);
+            s.energy_pantograph_net_corrected_kwh = restore_j.map(|e| s.energy_pantograph_net_kwh + e * k);
+        }
+        let net = s.energy_pantograph_net_corrected_kwh.unwrap_or(s.energy_pantograph_net_kwh);
+        s.wh_per_km = if distance > 0.0 { net * 1e3 / s.distance_km } else { 0.0 };
         s.wh_per_tkm = if distance > 0.0 { s.wh_per_km / (veh.mass * 1e-3) } else { 0.0 };
         s.peak_pantograph_power_kw = l.peak_drawn_w * 1e-3;
         s.peak_regenerated_power_kw = l.peak_fed_back_w * 1e-3;
@@ -289,7 +326,33 @@ fn warnings(s: &Summary, distance_m: f64) -> Vec<String> {
         ));
     }
     if s.energy_unserved_kwh > 0.0 {
-        w.push(format!("{:.3} kWh of demand could not be served in neutral sections (see column unserved_kw)", s.energy_unserved_kwh));
+        let (off, neutral) = (s.energy_unserved_unelectrified_kwh, s.energy_unserved_kwh - s.energy_unserved_unelectrified_kwh);
+        let mut where_ = Vec::new();
+        if off > 0.0 {
+            where_.push(format!("{off:.3} kWh on unelectrified stretches"));
+        }
+        if neutral > 0.0 {
+            where_.push(format!("{neutral:.3} kWh in neutral sections"));
+        }
+        w.push(format!(
+            "{:.3} kWh of demand could not be served where there is no catenary ({}): the net pantograph energy leaves it out (see column unserved_kw and unserved_events)",
+            s.energy_unserved_kwh,
+            where_.join(", ")
+        ));
+    }
+    for u in &s.storage {
+        if (u.soc_end - u.soc_start).abs() > SOC_CHANGE_WARNING {
+            w.push(match s.energy_pantograph_net_corrected_kwh {
+                Some(c) => format!(
+                    "the state of charge of {} went from {:.3} to {:.3}: the net pantograph energy leaves that change out; energy_pantograph_net_corrected_kwh ({c:.2} kWh) brings the storage back through the chain, and Wh/km and Wh/(t km) use it",
+                    u.id, u.soc_start, u.soc_end
+                ),
+                None => format!(
+                    "the state of charge of {} went from {:.3} to {:.3}, and the storage cannot be brought back to its start state through the chain: the net pantograph energy and Wh/km leave that change out",
+                    u.id, u.soc_start, u.soc_end
+                ),
+            });
+        }
     }
     if s.cooling_unconverged_steps > 0 {
         w.push(format!("the cooling loop did not converge in {} steps", s.cooling_unconverged_steps));

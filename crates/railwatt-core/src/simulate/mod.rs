@@ -4,7 +4,9 @@
 //! summary is made.
 
 mod ledger;
+mod lookahead;
 mod recorder;
+mod restore;
 
 use crate::chain::{self, Chain};
 use crate::error::{Error, Issues, Result};
@@ -13,6 +15,7 @@ use crate::results::{Results, Summary};
 use crate::spec::{ProfileSpec, Season, SimulationOptions, TopologySpec, TrainSpec};
 use crate::vehicle::{Vehicle, G};
 use ledger::Ledger;
+use lookahead::Lookahead;
 use recorder::Recorder;
 
 /// A train compiled with a topology for one season: everything the time loop needs, in SI units.
@@ -57,27 +60,50 @@ pub fn simulate(model: &Model, traj: &Trajectory) -> Result<Results> {
 
 /// Simulates a prepared trajectory; with `record == false` only the summary is kept (the time
 /// series are not stored: for parameter studies). Each step is solved, its signals recorded
-/// ([`Recorder`]) and its energies booked ([`Ledger`]); the summary is made from the ledger.
+/// ([`Recorder`]) and its energies booked ([`Ledger`]); the summary is made from the ledger. A
+/// charge-sustaining storage on a line with stretches without catenary first runs the trip once to
+/// measure what they need ([`Lookahead`]); after the run, the storage is brought back to its start
+/// state through the chain to value its change at the pantograph (`restore`).
 pub fn simulate_recorded(model: &Model, traj: &Trajectory, record: bool) -> Result<Results> {
     let n = traj.steps();
     if n == 0 {
         return Err(Error::spec("profile", "time_s", "a profile needs at least 2 samples"));
     }
+    let mut look = Lookahead::new(model, traj);
+    if look.needs_measuring() {
+        run(model, traj, &mut look, None, true)?;
+        look.settle(model);
+    }
+    let mut recorder = Recorder::new(&model.chain, n, record);
+    let (ledger, st) = run(model, traj, &mut look, Some(&mut recorder), false)?;
+    let restore_j = restore::restore_energy(model, &st, &ledger.storage_rates_w());
+    let summary = Summary::from_ledger(ledger, model, traj, &st, restore_j);
+    Ok(Results { columns: recorder.into_columns(), summary })
+}
+
+/// One pass of the time loop: the references set, each step solved, recorded (if given) and
+/// booked; `measuring`: the look-ahead's first pass, which only observes.
+fn run(model: &Model, traj: &Trajectory, look: &mut Lookahead, mut recorder: Option<&mut Recorder>, measuring: bool) -> Result<(Ledger, chain::State)> {
     let ch = &model.chain;
-    let mut recorder = Recorder::new(ch, n, record);
     let mut ledger = Ledger::new(ch);
     let mut st = ch.new_state();
     // the largest traction and braking forces adhesion allows, N
     let veh = &model.vehicle;
     let adhesion_n = (veh.adhesion_traction * veh.traction_mass * G, veh.adhesion_braking * veh.traction_mass * G);
-    for i in 0..n {
+    for i in 0..traj.steps() {
+        look.set(i, &mut st);
         let step = solve_step(model, traj, &mut st, i, adhesion_n)?;
-        recorder.record(&step, &st, ch, traj);
-        ledger.book(&step, &st, ch, traj);
+        if measuring {
+            look.observe(i, &st, model, step.dt);
+        } else {
+            if let Some(r) = recorder.as_deref_mut() {
+                r.record(&step, &st, ch, traj);
+            }
+            ledger.book(&step, &st, ch, traj);
+        }
         ch.commit_storage(&mut st);
     }
-    let summary = Summary::from_ledger(ledger, model, traj, &st);
-    Ok(Results { columns: recorder.into_columns(), summary })
+    Ok((ledger, st))
 }
 
 /// One time step as solved: the motion (SI units), the forces at the wheel and the power the chain

@@ -123,7 +123,7 @@ impl Recorder {
                 voltage: col(format!("{}_voltage_v", u.id)),
                 current: col(format!("{}_current_a", u.id)),
                 soc: col(format!("{}_soc", u.id)),
-                soc_wh: col(format!("{}_soc_wh", u.id)),
+                soc_wh: col(format!("{}_soc_by_energy", u.id)),
                 limit: col(format!("{}_limit", u.id)),
                 loss: col(format!("{}_internal_loss_kw", u.id)),
             })

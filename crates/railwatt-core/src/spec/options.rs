@@ -80,6 +80,21 @@ pub enum StorageChoice {
     Both,
 }
 
+impl StorageChoice {
+    /// Whether a run of `train` with this choice carries storage (the rule of `chain::specialise`:
+    /// auto and both take what the train has).
+    pub fn carried_by(self, train: &super::TrainSpec) -> bool {
+        use crate::spec::topology::NodeKind;
+        let has = |kind: NodeKind| train.components.values().any(|c| c.kind() == kind);
+        match self {
+            StorageChoice::None => false,
+            StorageChoice::Auto | StorageChoice::Both => has(NodeKind::Battery) || has(NodeKind::Dlc),
+            StorageChoice::Battery => has(NodeKind::Battery),
+            StorageChoice::Dlc => has(NodeKind::Dlc),
+        }
+    }
+}
+
 /// Where the auxiliary converters are connected (T01/T02): the DC link or the transformer.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default, JsonSchema)]
 #[serde(rename_all = "snake_case")]
@@ -103,6 +118,12 @@ pub enum StoragePriority {
 #[derive(Debug, Clone, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct StorageControl {
+    /// Charge-sustaining under the catenary: the storage spends only what it holds above its
+    /// reference (the start state, or the charge target) and, looking ahead along the line, holds
+    /// what the next stretch without catenary needs. Off: the split control of eqs. 44-49, which
+    /// spends the storage under the catenary too.
+    #[serde(default = "yes")]
+    pub charge_sustaining: bool,
     /// Share of the auxiliary demand the storage covers under a catenary (0-1).
     #[serde(default = "one")]
     pub a_split: f64,
@@ -112,10 +133,13 @@ pub struct StorageControl {
     /// Which storage serves and charges first when both are fitted.
     #[serde(default)]
     pub priority: StoragePriority,
-    /// Charge from the catenary toward this state of charge (none: only regeneration charges).
+    /// The reference state of charge under the catenary: it charges from the catenary toward it
+    /// (within the charging power) and spends only what lies above it (none: the start state when
+    /// charge-sustaining, no reference otherwise).
     #[serde(default)]
     pub charge_target_soc: Option<f64>,
-    /// Largest power drawn from the catenary for that, kW (DC-link side).
+    /// Largest power drawn from the catenary to charge toward the reference, kW (DC-link side; 0:
+    /// only regeneration charges).
     #[serde(default)]
     pub charge_max_power_kw: f64,
 }
@@ -124,9 +148,20 @@ fn one() -> f64 {
     1.0
 }
 
+fn yes() -> bool {
+    true
+}
+
 impl Default for StorageControl {
     fn default() -> Self {
-        StorageControl { a_split: 1.0, t_split: 1.0, priority: StoragePriority::default(), charge_target_soc: None, charge_max_power_kw: 0.0 }
+        StorageControl {
+            charge_sustaining: true,
+            a_split: 1.0,
+            t_split: 1.0,
+            priority: StoragePriority::default(),
+            charge_target_soc: None,
+            charge_max_power_kw: 0.0,
+        }
     }
 }
 

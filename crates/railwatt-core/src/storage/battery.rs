@@ -68,6 +68,21 @@ impl Battery {
         self.capacity_as / 3600.0
     }
 
+    pub fn energy_j(&self) -> f64 {
+        self.energy_j
+    }
+
+    /// Terminal power (W, + charging) that moves the SoC by charge to `soc` in `dt`: the current
+    /// `(soc_ah - soc) C / dt` (positive discharging) through the resistance of its direction; a
+    /// discharge beyond the most power the resistance lets through (`v / 2r`) gives that power.
+    pub fn power_to_reach(&self, s: &UnitState, soc: f64, dt: f64) -> f64 {
+        let v = self.ocv.eval(s.soc_ah);
+        let i = (s.soc_ah - soc) * self.capacity_as / dt;
+        let r = if i > 0.0 { self.r_dis.eval(s.soc_ah) } else { self.r_ch.eval(s.soc_ah) };
+        let i = if r > 0.0 { i.min(v / (2.0 * r)) } else { i };
+        -(v * i - r * i * i)
+    }
+
     pub fn limits(&self, s: &UnitState, dt: f64) -> Limits {
         let v = self.ocv.eval(s.soc_ah);
         let (rd, rc) = (self.r_dis.eval(s.soc_ah), self.r_ch.eval(s.soc_ah));
@@ -165,5 +180,16 @@ mod tests {
         assert_eq!(l.discharge_by, Limit::Soc);
         let o = b.step(&low, -l.discharge_w, 10.0);
         assert!((o.next.soc_ah - 0.1).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_power_to_reach_a_state_of_charge_reaches_it_in_one_step() {
+        let b = Battery::new(&cell());
+        let s = b.initial();
+        for target in [0.45, 0.5, 0.55] {
+            let p = b.power_to_reach(&s, target, 10.0);
+            assert!((b.step(&s, p, 10.0).next.soc_ah - target).abs() < 1e-12, "{target}");
+            assert_eq!(p > 0.0, target > 0.5);
+        }
     }
 }

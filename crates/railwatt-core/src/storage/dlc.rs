@@ -44,6 +44,16 @@ impl Dlc {
         0.5 * self.c * (self.u_max * self.u_max - self.u_min * self.u_min)
     }
 
+    /// Terminal power (W, + charging) that brings the internal voltage to that of `soc` in `dt`:
+    /// the constant current `(u0 - u1) C / dt` (positive discharging), eq. (35); a discharge beyond
+    /// the most power the resistance lets through gives that power.
+    pub fn power_to_reach(&self, s: &UnitState, soc: f64, dt: f64) -> f64 {
+        let u1 = (self.u_min * self.u_min + soc.max(0.0) * (self.u_max * self.u_max - self.u_min * self.u_min)).sqrt();
+        let r_eff = self.r + dt / (2.0 * self.c);
+        let i = ((s.u - u1) * self.c / dt).min(s.u / (2.0 * r_eff));
+        -(s.u * i - r_eff * i * i)
+    }
+
     pub fn limits(&self, s: &UnitState, dt: f64) -> Limits {
         let r_eff = self.r + dt / (2.0 * self.c);
         let u = s.u;
@@ -108,6 +118,16 @@ mod tests {
             // energy: terminal = stored change + losses
             assert!((p * dt - o.stored_j - o.loss_w * dt).abs() < 1e-6);
             s = o.next;
+        }
+    }
+
+    #[test]
+    fn the_power_to_reach_a_state_of_charge_reaches_it_in_one_step() {
+        let d = bank();
+        let s = UnitState { u: 300.0, soc_ah: d.soc(300.0), soc_wh: d.soc(300.0) };
+        for target in [0.3, d.soc(300.0), 0.5] {
+            let p = d.power_to_reach(&s, target, 2.0);
+            assert!((d.step(&s, p, 2.0).next.soc_ah - target).abs() < 1e-12, "{target}");
         }
     }
 }

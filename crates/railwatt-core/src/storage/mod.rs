@@ -95,6 +95,22 @@ impl Storage {
             Storage::Dlc(d) => d.soc(s.u),
         }
     }
+    /// The terminal power (W, + charging) that brings the controlled state of charge from `s` to
+    /// `soc` in one step of `dt` seconds (before the step's limits are applied).
+    pub fn power_to_reach(&self, s: &UnitState, soc: f64, dt: f64) -> f64 {
+        match self {
+            Storage::Battery(b) => b.power_to_reach(s, soc, dt),
+            Storage::Dlc(d) => d.power_to_reach(s, soc, dt),
+        }
+    }
+    /// Stored energy per unit of state of charge, J (battery: at nominal capacity; DLC: its usable
+    /// window).
+    pub fn energy_per_soc_j(&self) -> f64 {
+        match self {
+            Storage::Battery(b) => b.energy_j(),
+            Storage::Dlc(d) => d.usable_j(),
+        }
+    }
     pub fn soc_window(&self) -> (f64, f64) {
         match self {
             Storage::Battery(b) => (b.soc_min, b.soc_max),
