@@ -29,8 +29,13 @@ def _energy(ts: pd.DataFrame, col: str, sign: str | None = None) -> np.ndarray:
     return np.asarray(p * ts["duration_s"].to_numpy(dtype=float) * KWH, dtype=float)
 
 
-def section_ids(ts: pd.DataFrame) -> np.ndarray:
-    """Section index of every step."""
+def section_ids(ts: pd.DataFrame, plan: PlanResult | None = None) -> np.ndarray:
+    """Section index of every step: with a plan, from where its sections end (a dwell belongs to
+    the section it ends, and a stop without dwell still ends one); else from the standstills."""
+    if plan is not None:
+        ends = plan.sections["end_km"].to_numpy()[:-1] * 1e3
+        step_end = ts["position_m"].to_numpy() + ts["distance_m"].to_numpy()
+        return np.asarray(np.searchsorted(ends + 1e-3, step_end, side="left"))
     moving = (ts["speed_start_kmh"].to_numpy() > 0) | (ts["speed_end_kmh"].to_numpy() > 0)
     prev = np.concatenate(([False], moving[:-1]))
     departures = moving & ~prev
@@ -70,7 +75,7 @@ def section_table(result: SimulationResult, plan: PlanResult | None = None) -> p
     the scheduled against achieved running times."""
     ts = result.timeseries
     e = per_step_energies(ts, [u["id"] for u in result.summary["storage"]])
-    ids = section_ids(ts)
+    ids = section_ids(ts, plan)
     rows = e.groupby(ids).sum()
     first = pd.Series(ts["position_m"].to_numpy()).groupby(ids).first() / 1e3
     rows.insert(0, "start_km", first.to_numpy())
@@ -81,7 +86,7 @@ def section_table(result: SimulationResult, plan: PlanResult | None = None) -> p
     )
     names = [f"section {i + 1}" for i in range(len(rows))]
     rows.insert(0, "section", names)
-    if plan is not None and len(plan.sections) == len(rows):
+    if plan is not None:
         s = plan.sections
         rows.insert(1, "from", s["from"].to_numpy())
         rows.insert(2, "to", s["to"].to_numpy())

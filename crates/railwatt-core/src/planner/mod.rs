@@ -45,6 +45,9 @@ impl Step {
 pub struct SectionResult {
     pub from: String,
     pub to: String,
+    /// Where it starts and ends on the line (the track's `distance_km`).
+    pub start_km: f64,
+    pub end_km: f64,
     pub distance_km: f64,
     pub scheduled_s: f64,
     pub achieved_s: f64,
@@ -255,6 +258,8 @@ pub fn plan_with(veh: &Vehicle, track: &TrackSpec, opts: &PlanOptions, pantograp
         sections.push(SectionResult {
             from: name(sec.ia),
             to: name(sec.ib),
+            start_km: sec.sa / 1e3,
+            end_km: sec.sb / 1e3,
             distance_km: (sec.sb - sec.sa) / 1e3,
             scheduled_s: scheduled,
             achieved_s: achieved,
