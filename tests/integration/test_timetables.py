@@ -31,7 +31,9 @@ def library_run():
     return railwatt.run(track="regional_140")
 
 
-@pytest.mark.parametrize("emptied", [("travel_time_s",), ("stopping_time_min",), ("travel_time_s", "stopping_time_min")])
+@pytest.mark.parametrize(
+    "emptied", [("travel_time_s",), ("stopping_time_min",), ("travel_time_s", "stopping_time_min")]
+)
 def test_arrival_and_departure_alone_give_the_same_run(tmp_path, library_run, emptied):
     def edit(i, r):
         for c in emptied:
@@ -63,6 +65,9 @@ def test_a_stop_without_dwell_keeps_its_section_and_names(tmp_path):
     assert sec["energy_pantograph_net_kwh"].sum() == pytest.approx(s["energy_pantograph_net_kwh"], rel=1e-9)
     # a dwell is counted in the section it ends
     assert sec["duration_s"].to_list() == pytest.approx(
-        [a + d for a, d in zip(r.plan.sections["achieved_s"], [60, 0, 60, 120, 60, 60, 120, 60, 60, 120, 60, 60, 60, 0])],
+        [
+            a + d
+            for a, d in zip(r.plan.sections["achieved_s"], [60, 0, 60, 120, 60, 60, 120, 60, 60, 120, 60, 60, 60, 0])
+        ],
         abs=1e-6,
     )

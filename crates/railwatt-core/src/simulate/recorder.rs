@@ -206,7 +206,9 @@ impl Recorder {
         }
         let w_mot = s.vm * ch.motor_rad_s_per_mps;
         c[k.rpm][i] = w_mot * 30.0 / std::f64::consts::PI;
-        c[k.torque][i] = if w_mot > 0.0 { st.p_in[ch.motor] / w_mot } else { 0.0 };
+        // per motor, like the motor's torque_max_nm
+        let motors = ch.motors();
+        c[k.torque][i] = if w_mot > 0.0 && motors > 0.0 { st.p_in[ch.motor] / (w_mot * motors) } else { 0.0 };
         let mut aux_now = 0.0;
         for nc in &k.nodes {
             let n = nc.node;
