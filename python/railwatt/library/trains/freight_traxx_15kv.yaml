@@ -15,10 +15,13 @@ vehicle:
   wheel_diameter_m: 1.25
   max_speed_kmh: 100.0
   resistance:
-    form: davis
-    c0_kn: 26.707
-    c1_kn_per_kmh: 0.20776
-    c2_kn_per_kmh2: 0.006925
+    form: mass_separated
+    k0_kn: 0.0
+    k1_kn_per_kmh: 0.0
+    k2_kn_per_t: 0.015131444759206799
+    k3_kn_per_t_kmh: 0.00011771104815864023
+    k4_kn_per_kmh2: 0.006925
+    k5_kn_per_t_kmh2: 0.0
     head_wind_kmh: 0.0
     tunnel_factor: 1.2
   traction_effort:

@@ -14,10 +14,13 @@ vehicle:
   wheel_diameter_m: 0.92
   max_speed_kmh: 300.0
   resistance:
-    form: davis
-    c0_kn: 2.7
-    c1_kn_per_kmh: 0.033
-    c2_kn_per_kmh2: 0.00065
+    form: mass_separated
+    k0_kn: 0.0
+    k1_kn_per_kmh: 0.0
+    k2_kn_per_t: 0.006428571428571429
+    k3_kn_per_t_kmh: 7.857142857142858e-05
+    k4_kn_per_kmh2: 0.00065
+    k5_kn_per_t_kmh2: 0.0
     head_wind_kmh: 0.0
     tunnel_factor: 1.6
   traction_effort:

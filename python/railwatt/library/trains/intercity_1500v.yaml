@@ -14,10 +14,13 @@ vehicle:
   wheel_diameter_m: 0.92
   max_speed_kmh: 140.0
   resistance:
-    form: davis
-    c0_kn: 5.854
-    c1_kn_per_kmh: 0.0206
-    c2_kn_per_kmh2: 0.001
+    form: mass_separated
+    k0_kn: 0.0
+    k1_kn_per_kmh: 0.0
+    k2_kn_per_t: 0.014971867007672635
+    k3_kn_per_t_kmh: 5.268542199488491e-05
+    k4_kn_per_kmh2: 0.001
+    k5_kn_per_t_kmh2: 0.0
     head_wind_kmh: 0.0
     tunnel_factor: 1.3
   traction_effort:

@@ -14,10 +14,13 @@ vehicle:
   wheel_diameter_m: 0.84
   max_speed_kmh: 80.0
   resistance:
-    form: davis
-    c0_kn: 3.9476
-    c1_kn_per_kmh: 0.0
-    c2_kn_per_kmh2: 0.0022294
+    form: mass_separated
+    k0_kn: 0.0
+    k1_kn_per_kmh: 0.0
+    k2_kn_per_t: 0.0142
+    k3_kn_per_t_kmh: 0.0
+    k4_kn_per_kmh2: 0.0022294
+    k5_kn_per_t_kmh2: 0.0
     head_wind_kmh: 0.0
     tunnel_factor: 1.5
   traction_effort:

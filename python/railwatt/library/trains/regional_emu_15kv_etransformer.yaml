@@ -13,10 +13,13 @@ vehicle:
   wheel_diameter_m: 0.86
   max_speed_kmh: 160.0
   resistance:
-    form: davis
-    c0_kn: 2.37888
-    c1_kn_per_kmh: 0.01698165
-    c2_kn_per_kmh2: 0.00046632
+    form: mass_separated
+    k0_kn: 0.0
+    k1_kn_per_kmh: 0.0
+    k2_kn_per_t: 0.019499016393442623
+    k3_kn_per_t_kmh: 0.0001391938524590164
+    k4_kn_per_kmh2: 0.00046632
+    k5_kn_per_t_kmh2: 0.0
     head_wind_kmh: 0.0
     tunnel_factor: 1.2543
   traction_effort:

@@ -12,10 +12,13 @@ vehicle:
   wheel_diameter_m: 0.6
   max_speed_kmh: 70.0
   resistance:
-    form: davis
-    c0_kn: 0.8
-    c1_kn_per_kmh: 0.006
-    c2_kn_per_kmh2: 0.00025
+    form: mass_separated
+    k0_kn: 0.0
+    k1_kn_per_kmh: 0.0
+    k2_kn_per_t: 0.01904761904761905
+    k3_kn_per_t_kmh: 0.00014285714285714287
+    k4_kn_per_kmh2: 0.00025
+    k5_kn_per_t_kmh2: 0.0
     head_wind_kmh: 0.0
     tunnel_factor: 1.3
   traction_effort:
