@@ -22,7 +22,7 @@ ROOT = Path(__file__).resolve().parents[1]
 LIB = ROOT / "python/railwatt/library"
 REF = ROOT.parent / "shared/data/reference"
 sys.path.insert(0, str(Path(__file__).parent))
-from make_regional_emu import Dumper, curve, grid2, inverter_loss, mass_separated, motor_loss  # noqa: E402
+from make_regional_emu import Dumper, grid2, inverter_loss, mass_separated, motor_loss, stated  # noqa: E402
 
 SYN = "synthetic: {} (scripts/make_library.py)"
 
@@ -74,8 +74,7 @@ def chain(
             "kind": "auxiliary_converter",
             "n": 2,
             "p_max_kw": round(max(aux) * 0.7, 1),
-            "efficiency": curve(lambda p: 0.01 + 0.02 * p + 0.02 * p * p),
-            "p_idle_kw": 0.5,
+            **stated(lambda p: 0.01 + 0.02 * p + 0.02 * p * p, round(max(aux) * 0.7, 1)),
             "source": SYN.format("static converter"),
         },
         "auxiliary_load": {
@@ -124,8 +123,7 @@ def chain(
             "kind": "line_converter",
             "n": n_inv,
             "p_max_kw": round(p_kw / n_inv * 1.15),
-            "efficiency": curve(lambda p: 0.003 + 0.01 * p + 0.006 * p * p),
-            "p_idle_kw": 0.3,
+            **stated(lambda p: 0.003 + 0.01 * p + 0.006 * p * p, round(p_kw / n_inv * 1.15)),
             "p_cool": 0.003,
             "source": SYN.format("four-quadrant converter"),
         }
@@ -133,8 +131,7 @@ def chain(
             "kind": "transformer",
             "n": 1,
             "p_max_kw": round(p_kw * 1.25),
-            "efficiency": curve(lambda p: a + b * p * p),
-            "p_idle_kw": round(p_kw * 0.005, 1),
+            **stated(lambda p: a + b * p * p, round(p_kw * 1.25)),
             "p_cool": 0.005,
             "source": SYN.format(f"no-load {a:.1%}, copper {b:.0%} at rated power"),
         }
@@ -143,7 +140,7 @@ def chain(
             "kind": "line_inductor",
             "n": 1,
             "p_max_kw": round(p_kw * 1.2),
-            "efficiency": curve(lambda p: 0.001 + 0.01 * p * p),
+            **stated(lambda p: 0.001 + 0.01 * p * p, round(p_kw * 1.2)),
             "source": SYN.format("DC line filter"),
         }
     return c

@@ -14,7 +14,8 @@ import yaml
 
 OUT = Path(__file__).resolve().parents[1] / "python/railwatt/library/trains/regional_emu_15kv.yaml"
 
-P_GRID = [0.0, 0.05, 0.1, 0.2, 0.3, 0.5, 0.75, 1.0, 1.25]
+# dense at low load, so that the maps follow their loss models down to 0.1 % of rated power
+P_GRID = [0.0, 0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.3, 0.5, 0.75, 1.0, 1.25]
 W_GRID = [0.0, 0.1, 0.25, 0.5, 0.75, 1.0]
 
 
@@ -39,6 +40,14 @@ def inverter_loss(p, w):
 
 def curve(loss):
     return {"power_pu": list(P_GRID), "values": [eta(loss, p) for p in P_GRID]}
+
+
+def stated(loss, p_max_kw):
+    """The efficiency map of a per-unit loss model and its no-load loss as the idle loss (report
+    2.4: the floor of the supply-side power), for a block that is energised whatever its load
+    (transformers, line converters, filters, static converters): at zero load it loses what the
+    model says, and from 0.1 % of rated power on the map follows the model."""
+    return {"efficiency": curve(loss), "p_idle_kw": round(loss(0.0) * p_max_kw, 3)}
 
 
 def grid2(loss):
@@ -145,8 +154,7 @@ train = {
             "kind": "line_converter",
             "n": 2,
             "p_max_kw": 1500.0,
-            "efficiency": curve(lambda p: 0.003 + 0.01 * p + 0.006 * p * p),
-            "p_idle_kw": 0.3,
+            **stated(lambda p: 0.003 + 0.01 * p + 0.006 * p * p, 1500.0),
             "p_cool": 0.003,
             "source": SYN.format("per-unit loss 0.003 + 0.01 p + 0.006 p^2"),
         },
@@ -154,8 +162,7 @@ train = {
             "kind": "transformer",
             "n": 1,
             "p_max_kw": 3200.0,
-            "efficiency": curve(lambda p: 0.008 + 0.05 * p * p),
-            "p_idle_kw": 15.0,
+            **stated(lambda p: 0.008 + 0.05 * p * p, 3200.0),
             "p_cool": 0.005,
             "source": SYN.format("16.7 Hz transformer: no-load 0.8 %, copper 5 % at rated power"),
         },
@@ -163,8 +170,7 @@ train = {
             "kind": "e_transformer",
             "n": 2,
             "p_max_kw": 1600.0,
-            "efficiency": curve(lambda p: 0.004 + 0.015 * p + 0.01 * p * p),
-            "p_idle_kw": 2.0,
+            **stated(lambda p: 0.004 + 0.015 * p + 0.01 * p * p, 1600.0),
             "p_cool": 0.003,
             "source": SYN.format("medium-frequency e-transformer incl. rectification: 0.4 % + 1.5 % p + 1 % p^2"),
         },
@@ -172,15 +178,14 @@ train = {
             "kind": "line_inductor",
             "n": 1,
             "p_max_kw": 3000.0,
-            "efficiency": curve(lambda p: 0.001 + 0.01 * p * p),
+            **stated(lambda p: 0.001 + 0.01 * p * p, 3000.0),
             "source": SYN.format("filter inductor for a DC variant: 0.1 % + 1 % p^2"),
         },
         "auxiliary_converter": {
             "kind": "auxiliary_converter",
             "n": 2,
             "p_max_kw": 120.0,
-            "efficiency": curve(lambda p: 0.01 + 0.02 * p + 0.02 * p * p),
-            "p_idle_kw": 0.5,
+            **stated(lambda p: 0.01 + 0.02 * p + 0.02 * p * p, 120.0),
             "source": SYN.format("per-unit loss 0.01 + 0.02 p + 0.02 p^2"),
         },
         "auxiliary_load": {
