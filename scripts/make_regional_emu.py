@@ -14,15 +14,19 @@ import yaml
 
 OUT = Path(__file__).resolve().parents[1] / "python/railwatt/library/trains/regional_emu_15kv.yaml"
 
-# dense at low load, so that the maps follow their loss models down to 0.1 % of rated power
-P_GRID = [0.0, 0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.3, 0.5, 0.75, 1.0, 1.25]
+# the drives' 2-D maps start at 5 % load (below it the idle rule of report 2.4 governs: a drive
+# without demand is not magnetised, and a magnetised one at low torque is beyond the method's
+# scalar idle loss, so the map stays continuous at zero); the 1-D maps of blocks energised whatever
+# their load are dense there, so that they follow their loss models down to 0.1 % of rated power
+P_GRID = [0.0, 0.05, 0.1, 0.2, 0.3, 0.5, 0.75, 1.0, 1.25]
+P_GRID_DENSE = [0.0, 0.001, 0.002, 0.005, 0.01, 0.02] + P_GRID[1:]
 W_GRID = [0.0, 0.1, 0.25, 0.5, 0.75, 1.0]
 
 
-def eta(loss, p):
+def eta(loss, p, grid=P_GRID):
     """Efficiency p / (p + loss(p)); at p = 0 the value at the first grid point above 0 is used
     (low load is governed by the idle losses, report 2.4)."""
-    q = p if p > 0 else P_GRID[1]
+    q = p if p > 0 else grid[1]
     return round(q / (q + loss(q)), 5)
 
 
@@ -39,7 +43,7 @@ def inverter_loss(p, w):
 
 
 def curve(loss):
-    return {"power_pu": list(P_GRID), "values": [eta(loss, p) for p in P_GRID]}
+    return {"power_pu": list(P_GRID_DENSE), "values": [eta(loss, p, P_GRID_DENSE) for p in P_GRID_DENSE]}
 
 
 def stated(loss, p_max_kw):
