@@ -70,6 +70,10 @@ def _summary_text(s: dict[str, Any], sources: dict[str, str]) -> str:
         add(
             f"  smoothing              {sm['window_s']:.1f} s window, speed changed by {sm['rms_change_kmh']:.2f} km/h RMS (at most {sm['max_change_kmh']:.2f})"
         )
+        add(
+            f"                         noise {sm['noise_estimate_kmh']:.2f} km/h, rounding {sm['quantisation_kmh']:.2f} km/h;"
+            f" noise added {sm['noise_excess_percent']:.1f} % to the acceleration work, smoothing may take {-sm['estimated_bias_percent']:.1f} %"
+        )
     for w in s["warnings"]:
         add(f"  warning: {w}")
     for e in s["unserved_events"][:10]:

@@ -81,7 +81,7 @@ fn efficiency_above_one() {
 #[test]
 fn map_axis_not_increasing() {
     let (mut t, g, p) = default_docs();
-    t["components"]["transformer"]["efficiency"]["power_pu"][2] = json!(0.01);
+    t["components"]["transformer"]["efficiency"]["power_pu"][2] = json!(0.0005);
     expect(&t, &g, &p, "train", "components.transformer.efficiency.power_pu[2]", "not strictly increasing");
 }
 
@@ -206,8 +206,8 @@ fn wrong_type_deep_inside_a_component_keeps_its_path() {
     t["components"]["motor"]["p_max_kw"] = json!("lots");
     expect(&t, &g, &p, "train", "components.motor.p_max_kw", "'lots' is not a number");
     let (mut t, g, p) = default_docs();
-    t["vehicle"]["resistance"]["c2_kn_per_kmh2"] = json!(null);
-    expect(&t, &g, &p, "train", "vehicle.resistance.c2_kn_per_kmh2", "an empty value is not a number");
+    t["vehicle"]["resistance"]["k4_kn_per_kmh2"] = json!(null);
+    expect(&t, &g, &p, "train", "vehicle.resistance.k4_kn_per_kmh2", "an empty value is not a number");
 }
 
 #[test]

@@ -9,6 +9,8 @@ use crate::spec::topology::NodeKind;
 use crate::spec::Season;
 
 const J_PER_KWH: f64 = 3.6e6;
+/// Smoothing that may take more than this from the real accelerations is named in the warnings, %.
+const SMOOTHING_BIAS_WARNING_PERCENT: f64 = 3.0;
 /// A change of a unit's state of charge above this is named in the warnings.
 const SOC_CHANGE_WARNING: f64 = 0.01;
 
@@ -356,6 +358,13 @@ fn warnings(s: &Summary, distance_m: f64) -> Vec<String> {
     }
     if s.cooling_unconverged_steps > 0 {
         w.push(format!("the cooling loop did not converge in {} steps", s.cooling_unconverged_steps));
+    }
+    let sm = &s.smoothing;
+    if sm.applied && sm.estimated_bias_percent < -SMOOTHING_BIAS_WARNING_PERCENT {
+        w.push(format!(
+            "smoothing over {:.0} s may take about {:.1} % from the trace's real accelerations (estimated_bias_percent): the energy is likely underestimated; a cleaner trace or a narrower --smoothing window bounds it",
+            sm.window_s, -sm.estimated_bias_percent
+        ));
     }
     if let Some(d) = s.position_deviation_max_m {
         if d > 1.0 + 0.01 * distance_m {
