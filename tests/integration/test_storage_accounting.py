@@ -152,13 +152,14 @@ def test_a_train_without_storage_gets_no_traction_off_the_wire(tmp_path):
     # a stretch entered at speed is coasted: no traction power planned there, nothing unserved but
     # the auxiliaries, named as unelectrified
     track = gap_track(tmp_path, 69.5, 70.0)
-    r = railwatt.run(train="regional_emu_15kv", track=track).simulation
-    ts = r.timeseries
-    off = ts["position_m"].to_numpy() >= 69.5e3
-    assert off.any() and np.all(ts["power_wheel_kw"].to_numpy()[off] <= 1e-6)
-    s = r.summary
-    assert 0 < s["energy_unserved_kwh"] == s["energy_unserved_unelectrified_kwh"]
-    assert any("on unelectrified stretches" in w for w in s["warnings"])
+    for mode in ("coasting", "energy-optimal"):
+        r = railwatt.run(train="regional_emu_15kv", track=track, mode=mode).simulation
+        ts = r.timeseries
+        off = ts["position_m"].to_numpy() >= 69.5e3
+        assert off.any() and np.all(ts["power_wheel_kw"].to_numpy()[off] <= 1e-6), mode
+        s = r.summary
+        assert 0 < s["energy_unserved_kwh"] == s["energy_unserved_unelectrified_kwh"]
+        assert any("on unelectrified stretches" in w for w in s["warnings"])
 
 
 def test_the_workbook_carries_the_warnings(tmp_path):
