@@ -471,12 +471,7 @@ pub fn specialise(topology: &TopologySpec, train: &TrainSpec, options: &Simulati
     let has_component = |kind: NodeKind| train.components.values().any(|c| c.kind() == kind);
     let find_data = |kind: NodeKind| train.components.iter().find(|(_, c)| c.kind() == kind).map(|(k, _)| k.clone());
     let is = |b: &BlockSpec, kind: NodeKind| b.kind == kind.name();
-    let wanted: &[NodeKind] = match options.storage {
-        StorageChoice::Auto | StorageChoice::Both => &[NodeKind::Battery, NodeKind::Dlc],
-        StorageChoice::None => &[],
-        StorageChoice::Battery => &[NodeKind::Battery],
-        StorageChoice::Dlc => &[NodeKind::Dlc],
-    };
+    let wanted = options.storage.kinds();
     for (kind, conv) in [(NodeKind::Battery, NodeKind::BatteryConverter), (NodeKind::Dlc, NodeKind::DlcConverter)] {
         let want = wanted.contains(&kind);
         let present = t.blocks.iter().any(|b| is(b, kind));

@@ -1,10 +1,10 @@
 //! The reference state of charge of each storage unit along the run (see
 //! `Chain::control_storage`). Charge-sustaining, the reference is the start state (or the charge
 //! target) and, before each stretch without catenary, at least what that stretch needs. What a
-//! stretch needs is measured, not estimated: a first pass runs the trip with the base reference and
-//! records, for each stretch, how far each unit's state of charge fell in it (and the demand left
-//! unserved there once it ran empty); the run itself then holds the lowest allowed state plus that fall, with a
-//! margin of [`MARGIN`], when it enters the stretch.
+//! stretch needs is measured, not estimated: a first pass runs the trip with the base reference
+//! and records, for each stretch, how far each unit's state of charge fell in it (and the demand
+//! left unserved there once it ran empty); the run itself then holds the lowest allowed state plus
+//! that fall, with a margin of [`MARGIN`], when it enters the stretch.
 
 use super::Model;
 use crate::chain::State;

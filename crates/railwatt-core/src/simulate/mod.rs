@@ -71,19 +71,19 @@ pub fn simulate_recorded(model: &Model, traj: &Trajectory, record: bool) -> Resu
     }
     let mut look = Lookahead::new(model, traj);
     if look.needs_measuring() {
-        run(model, traj, &mut look, None, true)?;
+        run(model, traj, &mut look, None)?;
         look.settle(model);
     }
     let mut recorder = Recorder::new(&model.chain, n, record);
-    let (ledger, st) = run(model, traj, &mut look, Some(&mut recorder), false)?;
+    let (ledger, st) = run(model, traj, &mut look, Some(&mut recorder))?;
     let restore_j = restore::restore_energy(model, &st, &ledger.storage_rates_w());
     let summary = Summary::from_ledger(ledger, model, traj, &st, restore_j);
     Ok(Results { columns: recorder.into_columns(), summary })
 }
 
-/// One pass of the time loop: the references set, each step solved, recorded (if given) and
-/// booked; `measuring`: the look-ahead's first pass, which only observes.
-fn run(model: &Model, traj: &Trajectory, look: &mut Lookahead, mut recorder: Option<&mut Recorder>, measuring: bool) -> Result<(Ledger, chain::State)> {
+/// One pass of the time loop: the references set, each step solved, then recorded and booked;
+/// without a recorder, the look-ahead's first pass, which only observes.
+fn run(model: &Model, traj: &Trajectory, look: &mut Lookahead, mut recorder: Option<&mut Recorder>) -> Result<(Ledger, chain::State)> {
     let ch = &model.chain;
     let mut ledger = Ledger::new(ch);
     let mut st = ch.new_state();
@@ -93,13 +93,12 @@ fn run(model: &Model, traj: &Trajectory, look: &mut Lookahead, mut recorder: Opt
     for i in 0..traj.steps() {
         look.set(i, &mut st);
         let step = solve_step(model, traj, &mut st, i, adhesion_n)?;
-        if measuring {
-            look.observe(i, &st, model, step.dt);
-        } else {
-            if let Some(r) = recorder.as_deref_mut() {
+        match recorder.as_deref_mut() {
+            Some(r) => {
                 r.record(&step, &st, ch, traj);
+                ledger.book(&step, &st, ch, traj);
             }
-            ledger.book(&step, &st, ch, traj);
+            None => look.observe(i, &st, model, step.dt),
         }
         ch.commit_storage(&mut st);
     }

@@ -81,17 +81,20 @@ pub enum StorageChoice {
 }
 
 impl StorageChoice {
-    /// Whether a run of `train` with this choice carries storage (the rule of `chain::specialise`:
-    /// auto and both take what the train has).
-    pub fn carried_by(self, train: &super::TrainSpec) -> bool {
+    /// The storage kinds a run with this choice takes from the train (auto and both: all it has).
+    pub fn kinds(self) -> &'static [crate::spec::topology::NodeKind] {
         use crate::spec::topology::NodeKind;
-        let has = |kind: NodeKind| train.components.values().any(|c| c.kind() == kind);
         match self {
-            StorageChoice::None => false,
-            StorageChoice::Auto | StorageChoice::Both => has(NodeKind::Battery) || has(NodeKind::Dlc),
-            StorageChoice::Battery => has(NodeKind::Battery),
-            StorageChoice::Dlc => has(NodeKind::Dlc),
+            StorageChoice::Auto | StorageChoice::Both => &[NodeKind::Battery, NodeKind::Dlc],
+            StorageChoice::None => &[],
+            StorageChoice::Battery => &[NodeKind::Battery],
+            StorageChoice::Dlc => &[NodeKind::Dlc],
         }
+    }
+
+    /// Whether a run of `train` with this choice carries storage.
+    pub fn carried_by(self, train: &super::TrainSpec) -> bool {
+        self.kinds().iter().any(|&kind| train.components.values().any(|c| c.kind() == kind))
     }
 }
 
