@@ -8,7 +8,7 @@
 """
 
 from ._core import __version__
-from .api import load_profile, load_topology, load_track, load_train, plan, run, simulate
+from .api import compare, load_profile, load_topology, load_track, load_train, plan, run, simulate
 from .errors import SimulationError, SpecError
 from .results import Inputs, PlanResult, RunResult, SimulationResult
 
@@ -17,6 +17,7 @@ __all__ = [
     "simulate",
     "plan",
     "run",
+    "compare",
     "load_train",
     "load_topology",
     "load_track",

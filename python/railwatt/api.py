@@ -5,8 +5,9 @@ document changed by ``overrides`` (``"train.vehicle.mass_t=140"``, ``("general_i
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-from typing import Any
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 from . import case as _case
 from . import library
@@ -17,6 +18,9 @@ from .io.inputs import load_train as _load_train
 from .options import Override
 from .options import overrides as _option_overrides
 from .results import PlanResult, RunResult, SimulationResult
+
+if TYPE_CHECKING:
+    from .comparison import Comparison
 
 Sets = Sequence["str | Override | tuple[str, Any]"]
 
@@ -75,6 +79,30 @@ def run(
     those of :func:`plan` and :func:`simulate`."""
     trk = track if track is not None else library.DEFAULT_TRACK
     return _case.run(_build(train, topology, trk, None, options, overrides))
+
+
+def compare(variants: Sequence[str | Path | Mapping[str, Any]]) -> Comparison:
+    """Runs the variants and compares them with the first (the baseline). A variant is a scenario
+    (library name or file) or a dict of what :func:`run` takes (``train``, ``track``, ``topology``,
+    ``overrides``, any option by name), with an optional ``name`` (default: the scenario's name,
+    else the train's, else ``variant N``). ``.to_dict()`` gives the deltas and the breakdown,
+    ``.write(folder)`` the files."""
+    from .comparison import run_variants
+    from .scenario import load_scenario
+
+    named = []
+    for i, v in enumerate(variants):
+        if isinstance(v, Mapping):
+            kw = dict(v)
+            name = str(kw.pop("name", None) or kw.get("train") or f"variant {i + 1}")
+            sets = kw.pop("overrides", ())
+            trk = kw.pop("track", None)
+            args = (kw.pop("train", None), kw.pop("topology", None), trk if trk is not None else library.DEFAULT_TRACK)
+            named.append((name, _build(*args, None, kw, sets)))
+        else:
+            scen = load_scenario(v)
+            named.append((scen.name, scen.case()))
+    return run_variants(named)
 
 
 def load_train(train: Any = None) -> dict[str, Any]:

@@ -265,6 +265,54 @@ def _cmd_run(a: argparse.Namespace) -> int:
     return 0
 
 
+def _comparison_text(d: dict[str, Any]) -> str:
+    from .comparison import HEADLINE
+
+    base = d["baseline"]
+    lines = [f"railwatt comparison against {base}", ""]
+    for v in d["variants"][1:]:
+        lines.append(f"  {v['name']} - {base}")
+        for key, label, unit in HEADLINE:
+            delta, pct = v["delta"].get(key), v["delta_percent"].get(key)
+            if delta is not None:
+                lines.append(
+                    f"    {label:<40} {delta:+12.3f} {unit:<6}" + (f" ({pct:+.2f} %)" if pct is not None else "")
+                )
+        lines.append("    where the net difference comes from (kWh):")
+        for term, x in v["breakdown_kwh"].items():
+            if abs(x) >= 5e-4:
+                lines.append(f"      {term:<38} {x:+12.3f}")
+    return "\n".join(lines)
+
+
+def _cmd_compare(a: argparse.Namespace) -> int:
+    from .comparison import FORMATS, check_formats, parse_variant, run_variants
+    from .scenario import load_scenario
+
+    say = _progress(a.json)
+    formats = [f.strip() for f in a.format.split(",")] if a.format else list(FORMATS)
+    check_formats(formats)
+    common = _overrides(a)
+    scenarios = [load_scenario(p) for p in a.scenarios]
+    base = scenarios[0] if scenarios else load_scenario(None)
+    variants = [(sc.name, sc.case(track=a.track, overrides=common)) for sc in scenarios]
+    if not scenarios:
+        variants.append(("baseline", base.case(track=a.track, overrides=common)))
+    for train in a.train:
+        variants.append((train, base.case(train=train, track=a.track, overrides=common)))
+    for text in a.variant:
+        name, sets = parse_variant(text)
+        extra = _case.parse_sets(sets, origin="--variant")
+        variants.append((name, base.case(track=a.track, overrides=[*common, *extra])))
+    comparison = run_variants(variants, progress=say)
+    d = comparison.to_dict()
+    if a.out:
+        files = comparison.write(a.out, formats)
+        say(f"wrote {len(files)} files to {a.out}")
+    print(json.dumps(d, indent=2) if a.json else _comparison_text(d))
+    return 0
+
+
 def _cmd_library(a: argparse.Namespace) -> int:
     import shutil
 
@@ -390,6 +438,27 @@ def build_parser() -> argparse.ArgumentParser:
     )
     _option_flags(rn, "run")
     rn.set_defaults(func=_cmd_run)
+    cp = sub.add_parser("compare", help="run variants and compare them with the first: deltas and where they come from")
+    cp.add_argument("scenarios", nargs="*", help="scenario files or library names, the first the baseline")
+    cp.add_argument(
+        "--train", action="append", default=[], help="a variant: the (first) scenario with this train (repeatable)"
+    )
+    cp.add_argument(
+        "--variant",
+        action="append",
+        default=[],
+        metavar="NAME:PATH=VALUE[,PATH=VALUE]",
+        help="a variant: the (first) scenario with these fields changed, paths as --set (repeatable)",
+    )
+    cp.add_argument("--track", help="the track of every variant: a library name or a track file")
+    cp.add_argument(
+        "--set", action="append", default=[], metavar="PATH=VALUE", help="change a field in every variant (repeatable)"
+    )
+    cp.add_argument("--json", action="store_true", help="print the comparison as one JSON object")
+    cp.add_argument("--out", help="write comparison.json, .csv, .xlsx and .html into this folder")
+    cp.add_argument("--format", help="comma-separated: json,csv,xlsx,html (default: all)")
+    _option_flags(cp, "run")
+    cp.set_defaults(func=_cmd_compare)
     lib = sub.add_parser("library", help="the embedded library (and installed ones): list, show, export")
     lsub = lib.add_subparsers(dest="action")
     lsub.add_parser("list", help="list the trains, topologies, tracks, profiles and scenarios")
