@@ -48,7 +48,9 @@ class PlanResult:
     km/h, ``acceleration_mps2``, ``drive``, track attributes). ``sections``: scheduled against
     achieved running time per section, s, with the traction energy at the wheel, kWh. ``summary``:
     ``duration_s``, ``distance_km``, ``energy_wheel_traction_kwh``, ``sections``, ``warnings``.
-    ``samples``: the trajectory every ``sample_s`` seconds (the manual's Table 2), when asked for."""
+    ``samples``: the trajectory every ``sample_s`` seconds (the manual's Table 2, with the track's
+    gradient, curve, tunnel, neutral-section and electrification flags: a profile the simulation
+    reads back), when asked for."""
 
     steps: pd.DataFrame
     sections: pd.DataFrame

@@ -105,11 +105,16 @@ fn plan_steps<'py>(py: Python<'py>, plan: &Plan) -> PyResult<Table<'py>> {
 /// The plan sampled every `dt` seconds (the manual's Table 2).
 fn plan_samples<'py>(py: Python<'py>, plan: &Plan, dt: f64) -> PyResult<Table<'py>> {
     let samples = plan.resample(dt);
-    let names = ["time_s", "position_m", "speed_mps", "acceleration_mps2", "drive"];
+    let names =
+        ["time_s", "position_m", "speed_mps", "acceleration_mps2", "drive", "gradient_permille", "curve_radius_m", "tunnel", "neutral_section", "electrified"];
     let mut cols = vec![Vec::with_capacity(samples.len()); names.len()];
-    for (t, s, v, a, d) in samples {
-        for (c, x) in cols.iter_mut().zip([t, s, v, a, d as u8 as f64]) {
-            c.push(x);
+    for x in samples {
+        let st = &x.step;
+        let radius = if st.radius.is_finite() { st.radius } else { railwatt_core::profile::STRAIGHT_M };
+        let flag = |b: bool| if b { 1.0 } else { 0.0 };
+        let row = [x.t, x.s, x.v, x.a, st.drive as u8 as f64, st.gradient_permille, radius, flag(st.tunnel), flag(st.neutral), flag(st.electrified)];
+        for (c, v) in cols.iter_mut().zip(row) {
+            c.push(v);
         }
     }
     block(py, names.iter().map(|s| s.to_string()).collect(), &cols)

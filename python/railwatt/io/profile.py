@@ -1,5 +1,9 @@
-"""Speed profiles from CSV or XLSX: columns ``time_s`` and ``speed_kmh`` (or ``speed_mps``),
-optionally ``position_m``, ``gradient_permille``, ``curve_radius_m``, ``tunnel``, ``neutral_section``."""
+"""Speed profiles from CSV or XLSX: columns ``time_s`` and ``speed_kmh`` or ``speed_mps`` (both, when
+they agree), optionally ``position_m``, ``gradient_permille``, ``curve_radius_m``, ``tunnel``,
+``neutral_section``, ``electrified``. A trajectory that ``railwatt plan --out`` wrote reads back as it
+is (its ``acceleration_mps2`` and ``drive`` are the plan's own, derived from the speeds: read, not
+used), and so does the manual's Table 2 layout (``time``, ``position``, ``speed`` in m/s,
+``acceleration``)."""
 
 from __future__ import annotations
 
@@ -17,7 +21,13 @@ from .documents import check_readable
 
 NUMERIC = ("time_s", "speed_kmh", "speed_mps", "position_m", "gradient_permille", "curve_radius_m")
 FLAGS = ("tunnel", "neutral_section", "electrified")
-KNOWN = NUMERIC + FLAGS
+# what a plan's trajectory carries beside the profile: the step's acceleration and its mode
+DERIVED = ("acceleration_mps2", "drive")
+KNOWN = NUMERIC + FLAGS + DERIVED
+# the manual's Table 2 (the original tool's trajectory files), in SI units
+TABLE_2 = {"time": "time_s", "position": "position_m", "speed": "speed_mps", "acceleration": "acceleration_mps2"}
+# two speed columns agree within this (relative, m/s)
+SPEEDS_AGREE = 1e-6
 
 
 def read_profile(path: str | Path) -> dict[str, np.ndarray]:
@@ -44,15 +54,16 @@ def profile_from_table(df: pd.DataFrame, file: str) -> dict[str, np.ndarray]:
     import pandas as pd
 
     df = df.rename(columns=lambda c: str(c).strip())
+    if set(TABLE_2) <= {str(c).lower() for c in df.columns}:
+        df = df.rename(columns=lambda c: TABLE_2.get(str(c).lower(), c))
     issues = []
     unknown = [c for c in df.columns if c not in KNOWN]
     if unknown:
         issues.append((file, unknown[0], f"unknown column (known columns: {', '.join(KNOWN)})"))
     if "time_s" not in df.columns:
         issues.append((file, "time_s", "missing column"))
-    has_kmh, has_mps = "speed_kmh" in df.columns, "speed_mps" in df.columns
-    if has_kmh == has_mps:
-        issues.append((file, "speed_kmh", "give exactly one of the columns speed_kmh and speed_mps"))
+    if "speed_kmh" not in df.columns and "speed_mps" not in df.columns:
+        issues.append((file, "speed_kmh", "missing column: give speed_kmh or speed_mps"))
     if issues:
         raise SpecError(issues)
     out = {}
@@ -79,7 +90,23 @@ def profile_from_table(df: pd.DataFrame, file: str) -> dict[str, np.ndarray]:
     if issues:
         raise SpecError(issues)
     if "speed_kmh" in out:
-        out["speed_mps"] = out.pop("speed_kmh") / 3.6
+        kmh = out.pop("speed_kmh") / 3.6
+        if "speed_mps" in out:
+            mps = out["speed_mps"]
+            off = np.flatnonzero(np.abs(kmh - mps) > SPEEDS_AGREE * (1.0 + np.abs(mps)))
+            if off.size:
+                i = int(off[0])
+                raise SpecError(
+                    [
+                        (
+                            file,
+                            f"speed_kmh[row {i + 2}]",
+                            f"{df['speed_kmh'].iloc[i]} km/h disagrees with speed_mps {df['speed_mps'].iloc[i]} m/s",
+                        )
+                    ]
+                )
+        else:
+            out["speed_mps"] = kmh
     return out
 
 

@@ -40,6 +40,17 @@ impl Step {
     }
 }
 
+/// A sample of the planned trajectory: time, position, speed, the acceleration of the step it
+/// lies in, and that step (its mode and track attributes).
+#[derive(Debug, Clone, Copy)]
+pub struct Sample {
+    pub t: f64,
+    pub s: f64,
+    pub v: f64,
+    pub a: f64,
+    pub step: Step,
+}
+
 /// A section: scheduled against achieved.
 #[derive(Debug, Clone, Serialize)]
 pub struct SectionResult {
@@ -419,8 +430,10 @@ impl Plan {
         p
     }
 
-    /// Samples every `dt` seconds (the manual's Table 2): time, position, speed, acceleration, mode.
-    pub fn resample(&self, dt: f64) -> Vec<(f64, f64, f64, f64, Drive)> {
+    /// Samples every `dt` seconds (the manual's Table 2): time, position, speed, acceleration and
+    /// mode, with the track attributes of the step each sample starts (a profile that the
+    /// simulation reads back).
+    pub fn resample(&self, dt: f64) -> Vec<Sample> {
         let mut out = Vec::new();
         #[allow(clippy::neg_cmp_op_on_partial_ord)] // NaN too
         if self.steps.is_empty() || !(dt > 0.0) {
@@ -441,9 +454,7 @@ impl Plan {
             let st = &self.steps[k];
             let tau = (t - st.t).clamp(0.0, st.dt);
             let a = st.acceleration();
-            let v = st.v0 + a * tau;
-            let s = st.s + st.v0 * tau + 0.5 * a * tau * tau;
-            out.push((t, s, v, a, st.drive));
+            out.push(Sample { t, s: st.s + st.v0 * tau + 0.5 * a * tau * tau, v: st.v0 + a * tau, a, step: *st });
             i += 1;
         }
         out
