@@ -150,6 +150,20 @@ impl EfficiencyMap {
             EfficiencySpec::Map(m) => EfficiencyMap::Map(Map2D::new(m.power_pu.clone(), m.speed_pu.clone(), &m.values)),
         }
     }
+    /// The highest normalised load power the map gives (beyond it the map holds its last value);
+    /// infinite for a constant efficiency.
+    pub fn max_power_pu(&self) -> f64 {
+        let x = match self {
+            EfficiencyMap::Curve(m) => &m.axis.x,
+            EfficiencyMap::Map(m) => &m.ax.x,
+        };
+        if x.len() < 2 {
+            f64::INFINITY
+        } else {
+            x[x.len() - 1]
+        }
+    }
+
     /// Efficiency at normalised load power `p_pu >= 0` and normalised speed `w_pu >= 0`.
     #[inline(always)]
     pub fn eval(&self, p_pu: f64, w_pu: f64) -> f64 {

@@ -95,6 +95,8 @@ pub struct Summary {
     pub storage: Vec<StorageSummary>,
     /// Where and when demand could not be served.
     pub unserved_events: Vec<UnservedEvent>,
+    /// The blocks that ran beyond their efficiency map (above its last load point).
+    pub overloads: Vec<Overload>,
     pub smoothing: SmoothingReport,
     pub position_deviation_max_m: Option<f64>,
     pub warnings: Vec<String>,
@@ -132,6 +134,15 @@ pub struct StorageSummary {
     /// Mean DC-side power while in use, kW: the rate at which it is brought back to its start
     /// state for `energy_pantograph_net_corrected_kwh`.
     pub mean_power_kw: f64,
+}
+
+/// A block that ran beyond its efficiency map: in how many steps, and its highest load as a
+/// multiple of its rated power (per unit).
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct Overload {
+    pub id: String,
+    pub steps: usize,
+    pub peak_load_pu: f64,
 }
 
 #[derive(Debug, Clone, Default, Serialize)]

@@ -30,7 +30,8 @@ fn block_from_params(b: &BlockParams) -> Block {
 pub fn compile(spec: &ComponentSpec, season: Season) -> Compiled {
     match spec {
         ComponentSpec::Gearbox(GearboxSpec { efficiency, .. }) => {
-            Compiled::Block(Block::new(1.0, 1.0, EfficiencyMap::from_spec(&crate::spec::EfficiencySpec::Constant(*efficiency)), 0.0, 0.0))
+            // no rating: a constant efficiency at any load
+            Compiled::Block(Block::new(1.0, f64::INFINITY, EfficiencyMap::from_spec(&crate::spec::EfficiencySpec::Constant(*efficiency)), 0.0, 0.0))
         }
         ComponentSpec::Motor(MotorSpec { n, p_max_kw, efficiency, p_idle_kw, p_cool, .. })
         | ComponentSpec::MotorInverter(MotorInverterSpec { n, p_max_kw, efficiency, p_idle_kw, p_cool, .. }) => {

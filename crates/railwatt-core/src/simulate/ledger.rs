@@ -4,7 +4,7 @@
 use super::{Model, Step};
 use crate::chain::{Chain, NodeModel, State};
 use crate::profile::Trajectory;
-use crate::results::{StorageSummary, Summary, UnservedEvent};
+use crate::results::{Overload, StorageSummary, Summary, UnservedEvent};
 use crate::spec::topology::NodeKind;
 use crate::spec::Season;
 
@@ -18,6 +18,10 @@ const SOC_CHANGE_WARNING: f64 = 0.01;
 pub(crate) struct Ledger {
     /// Loss of every node (blocks only), and the nodes whose losses are the traction losses.
     loss_j: Vec<f64>,
+    /// Per node (blocks only): the steps with a unit loaded beyond its map's last point (where the
+    /// map holds its last value), and the highest load seen, as a multiple of the rating.
+    over_steps: Vec<usize>,
+    peak_load_pu: Vec<f64>,
     blocks: Vec<usize>,
     traction_nodes: Vec<usize>,
     /// The constant loads, W: base auxiliaries of the season and the on-board battery supply.
@@ -84,6 +88,8 @@ impl Ledger {
         let soc0 = ch.storages.first().map(|u| u.model.soc(&u.model.initial()));
         Ledger {
             loss_j: vec![0.0; ch.nodes.len()],
+            over_steps: vec![0; ch.nodes.len()],
+            peak_load_pu: vec![0.0; ch.nodes.len()],
             blocks: (0..ch.nodes.len()).filter(|&i| ch.nodes[i].block().is_some()).collect(),
             traction_nodes: std::iter::once(ch.motor).chain(inverter).collect(),
             p_aux_base,
@@ -139,6 +145,11 @@ impl Ledger {
         self.cooling_unconverged_steps += usize::from(!st.converged);
         for &k in &self.blocks {
             self.loss_j[k] += (st.p_out[k] - st.p_in[k]) * dt;
+            if let Some(b) = ch.nodes[k].block() {
+                let load = st.p_in[k].abs() / (b.n * b.p_max);
+                self.peak_load_pu[k] = self.peak_load_pu[k].max(load);
+                self.over_steps[k] += usize::from(load > b.map.max_power_pu() * (1.0 + 1e-9));
+            }
         }
         for (u, unit) in ch.storages.iter().enumerate() {
             let o = &st.storage_out[u];
@@ -288,6 +299,12 @@ impl Summary {
             loss_total += l.loss_j[i];
         }
         s.losses_total_kwh = loss_total * k;
+        s.overloads = l
+            .blocks
+            .iter()
+            .filter(|&&i| l.over_steps[i] > 0)
+            .map(|&i| Overload { id: ch.nodes[i].id.clone(), steps: l.over_steps[i], peak_load_pu: l.peak_load_pu[i] })
+            .collect();
         s.traction_losses_kwh = l.traction_loss * k;
         s.traction_losses_all_on_kwh = l.traction_loss_all_on * k;
         s.traction_loss_saving_kwh = (l.traction_loss_all_on - l.traction_loss) * k;
@@ -355,6 +372,12 @@ fn warnings(s: &Summary, distance_m: f64) -> Vec<String> {
                 ),
             });
         }
+    }
+    for o in &s.overloads {
+        w.push(format!(
+            "{} ran beyond its efficiency map in {} steps, at up to {:.2} times its rated power (p_max_kw): its efficiency there is held at the map's last point",
+            o.id, o.steps, o.peak_load_pu
+        ));
     }
     if s.cooling_unconverged_steps > 0 {
         w.push(format!("the cooling loop did not converge in {} steps", s.cooling_unconverged_steps));
