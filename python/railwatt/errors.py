@@ -22,3 +22,11 @@ class SimulationError(RuntimeError):
 
 def format_issue(file: str, path: str, message: str) -> str:
     return ": ".join(part for part in (str(file), path, message) if part)
+
+
+def did_you_mean(name: str, known: Sequence[str]) -> str:
+    """The hint for an unknown name: the closest known one, else the known ones."""
+    import difflib
+
+    close = difflib.get_close_matches(name, list(known), n=1)
+    return f" (did you mean '{close[0]}'?)" if close else f" (known: {', '.join(known)})"

@@ -5,7 +5,6 @@ core appears everywhere at once."""
 
 from __future__ import annotations
 
-import difflib
 import functools
 import json
 import math
@@ -14,7 +13,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from . import _core
-from .errors import SpecError
+from .errors import SpecError, did_you_mean
 
 #: a changed field as the core takes it: (path, value, where it was given)
 Override = tuple[str, Any, str]
@@ -100,9 +99,7 @@ def find(name: str, where: str = "options") -> Option:
     cat = catalogue()
     if name in cat:
         return cat[name]
-    close = difflib.get_close_matches(name, list(cat), n=1)
-    hint = f" (did you mean '{close[0]}'?)" if close else f" (options: {', '.join(sorted(cat))})"
-    raise SpecError([(where, name, f"unknown option{hint}")])
+    raise SpecError([(where, name, f"unknown option{did_you_mean(name, sorted(cat))}")])
 
 
 def parse_value(option: Option, text: str, where: str) -> Any:

@@ -27,7 +27,6 @@ Results do not depend on the number of workers: each variant is computed on its 
 from __future__ import annotations
 
 import copy
-import difflib
 import itertools
 import json
 import math
@@ -40,7 +39,7 @@ from typing import TYPE_CHECKING, Any, Callable, Optional
 
 from . import _core, library
 from . import case as _case
-from .errors import SpecError
+from .errors import SpecError, did_you_mean
 from .io.atomic import atomic
 from .io.documents import read_document, to_json
 from .io.inputs import profile_columns
@@ -143,8 +142,7 @@ def load_sweep(path_or_dict: str | Path | dict[str, Any], force: bool = False) -
         else:
             for j, name in enumerate(indicators):
                 if name not in known:
-                    close = difflib.get_close_matches(name, known, n=1)
-                    hint = f" (did you mean '{close[0]}'?)" if close else f" (known: {', '.join(known)})"
+                    hint = did_you_mean(name, known)
                     issues.append((src, f"indicators[{j}]", f"'{name}' is not a numeric field of the summary{hint}"))
     if counts and len(counts) == len(axes) and not issues:
         if doc.get("combine", "grid") == "zip" and len(set(counts)) != 1:

@@ -12,7 +12,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Callable
 
-from ..errors import SpecError
+from ..errors import SpecError, did_you_mean
 from ..io.atomic import atomic
 
 if TYPE_CHECKING:
@@ -58,6 +58,19 @@ def write_outputs(
         "options": result.inputs.options,
     }
     standard = scenario.output.get("standard_output") if scenario else None
+    if scenario is not None and standard:
+        signals = list(result.timeseries.columns)
+        missing = [
+            (
+                scenario.source,
+                f"output_specification.standard_output[{j}]",
+                f"'{c}' is not a signal of this run{did_you_mean(c, signals)}",
+            )
+            for j, c in enumerate(standard)
+            if c not in signals
+        ]
+        if missing:
+            raise SpecError(missing)
 
     def summary_json(p: str) -> None:
         doc = dict(result.summary)
