@@ -188,6 +188,10 @@ pub fn target(path: &str) -> std::result::Result<(&'static str, &str), String> {
             let (field, below) = split_head(rest);
             match field {
                 "trajectory_mode" if below.is_empty() => Ok(("plan_options", "mode")),
+                // the adhesion of the manual's General_Inputs (m_trac, mu_trac, mu_brake): the train's
+                "traction_mass_t" if below.is_empty() => Ok(("train", "vehicle.traction_mass_t")),
+                "traction_mu" if below.is_empty() => Ok(("train", "vehicle.adhesion.traction_mu")),
+                "braking_mu" if below.is_empty() => Ok(("train", "vehicle.adhesion.braking_mu")),
                 "plan_options" => Ok(("plan_options", below)),
                 "train" | "topology" | "track" | "profile" => {
                     Err(format!("general_inputs.{field} names a document: it is read by the front end, not set as a field"))
@@ -206,7 +210,8 @@ pub fn target(path: &str) -> std::result::Result<(&'static str, &str), String> {
 }
 
 /// The fields of a scenario's general inputs besides the simulation options.
-pub const GENERAL_FIELDS: [&str; 6] = ["train", "topology", "track", "profile", "trajectory_mode", "plan_options"];
+pub const GENERAL_FIELDS: [&str; 9] =
+    ["train", "topology", "track", "profile", "trajectory_mode", "plan_options", "traction_mass_t", "traction_mu", "braking_mu"];
 
 /// The names of the simulation options, from their schema.
 fn simulation_option_names() -> &'static [String] {
