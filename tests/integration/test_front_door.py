@@ -33,6 +33,7 @@ VALUES: dict[str, Any] = {
     "charge_target_soc": 0.8,
     "charge_max_power_kw": 100.0,
     "auxiliary_connection": "transformer",
+    "receptivity_at": "dc_link",
     "mode": "all-out",
     "max_step_m": 10.0,
     "tolerance_s": 0.1,

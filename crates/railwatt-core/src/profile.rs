@@ -17,6 +17,8 @@ pub struct Trajectory {
     pub tunnel: Vec<bool>,
     pub neutral_section: Vec<bool>,
     pub electrified: Vec<bool>,
+    /// The catenary's receptivity, W (NaN: the train's).
+    pub receptivity_w: Vec<f64>,
     pub smoothing: SmoothingReport,
     /// Largest gap between a given position column and the positions integrated from the speed.
     pub position_deviation_max_m: Option<f64>,
@@ -204,6 +206,7 @@ impl Trajectory {
             tunnel: p.tunnel.clone().unwrap_or_else(|| vec![false; n]),
             neutral_section: p.neutral_section.clone().unwrap_or_else(|| vec![false; n]),
             electrified: p.electrified.clone().unwrap_or_else(|| vec![true; n]),
+            receptivity_w: p.receptivity_kw.as_ref().map(|r| r.iter().map(|x| x * 1e3).collect()).unwrap_or_else(|| vec![f64::NAN; n]),
             smoothing: report,
             position_deviation_max_m,
         })

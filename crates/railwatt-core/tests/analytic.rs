@@ -3,7 +3,7 @@
 mod common;
 
 use common::*;
-use railwatt_core::spec::{ProfileSpec, SimulationOptions};
+use railwatt_core::spec::{ProfileSpec, ReceptivityAt, SimulationOptions};
 use railwatt_core::vehicle::G;
 
 const KMH: f64 = 1.0 / 3.6;
@@ -212,4 +212,45 @@ fn motor_map_is_interpolated_in_load_and_speed() {
     let want = f * v / eta / 1e3;
     let got = r.columns.get("motor_p_out_kw").unwrap()[0];
     assert!((got - want).abs() < 1e-9, "motor output {got} kW, by hand {want} kW");
+}
+
+#[test]
+fn receptivity_at_the_dc_link_caps_its_output_and_the_pantograph_gets_that_less_the_line_losses() {
+    let (t, g) = constant_chain_json(0.97, 0.93, 0.98, 0.99, 0.0);
+    let t = t.replace(r#""supply": "dc_3000v""#, r#""supply": "dc_3000v", "receptivity_kw": 300.0"#);
+    let (train, topo) = (parse_train(&t), parse_topology(&g));
+    let prof = trapezoid(30.0, 0.8, 5.0, 0.9);
+    let at = |receptivity_at| run(&train, &topo, &prof, &SimulationOptions { receptivity_at, ..Default::default() });
+    let (pant, dc) = (at(ReceptivityAt::Pantograph), at(ReceptivityAt::DcLink));
+    assert_balanced(&dc);
+    let lowest = |r: &railwatt_core::Results, c: &str| r.columns.get(c).unwrap().iter().cloned().fold(f64::INFINITY, f64::min);
+    // eq. (42): the DC link gives at most 300 kW; the line inductor (0.99) passes 297 kW of it
+    assert!((lowest(&dc, "dc_link_out_kw") + 300.0).abs() < 1e-6, "{}", lowest(&dc, "dc_link_out_kw"));
+    assert!((lowest(&dc, "pantograph_kw") + 300.0 * 0.99).abs() < 1e-6, "{}", lowest(&dc, "pantograph_kw"));
+    assert!((lowest(&pant, "pantograph_kw") + 300.0).abs() < 1e-3);
+    // the 3 kW the pantograph cap lets through the inductor's losses go to the rheostat instead
+    assert!(dc.summary.energy_rheostat_kwh > pant.summary.energy_rheostat_kwh);
+}
+
+#[test]
+fn receptivity_along_the_line_holds_where_it_is_given() {
+    let (t, g) = constant_chain_json(0.97, 0.93, 0.98, 0.99, 0.0);
+    let (train, topo) = (parse_train(&t), parse_topology(&g));
+    // two braking runs: the first where the catenary takes nothing back, the second where it takes
+    // all (the train's own receptivity, unlimited)
+    let one = trapezoid(25.0, 0.8, 5.0, 0.9);
+    let mut prof = one.clone();
+    let t_end = *one.time_s.last().unwrap();
+    prof.time_s.extend(one.time_s.iter().skip(1).map(|t| t + t_end));
+    prof.speed_mps.extend(one.speed_mps.iter().skip(1));
+    let half = one.time_s.len();
+    prof.receptivity_kw = Some((0..prof.time_s.len()).map(|i| if i < half { 0.0 } else { f64::NAN }).collect());
+    let r = run(&train, &topo, &prof, &SimulationOptions::default());
+    assert_balanced(&r);
+    let (pant, rheo) = (r.columns.get("pantograph_kw").unwrap(), r.columns.get("rheostat_kw").unwrap());
+    let split = half - 1;
+    assert!(pant[..split].iter().all(|&p| p >= -1e-9), "fed back where the catenary takes nothing");
+    assert!(rheo[..split].iter().any(|&p| p > 100.0));
+    assert!(pant[split..].iter().any(|&p| p < -100.0));
+    assert!(rheo[split..].iter().all(|&p| p == 0.0));
 }

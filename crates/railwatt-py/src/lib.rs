@@ -105,14 +105,37 @@ fn plan_steps<'py>(py: Python<'py>, plan: &Plan) -> PyResult<Table<'py>> {
 /// The plan sampled every `dt` seconds (the manual's Table 2).
 fn plan_samples<'py>(py: Python<'py>, plan: &Plan, dt: f64) -> PyResult<Table<'py>> {
     let samples = plan.resample(dt);
-    let names =
-        ["time_s", "position_m", "speed_mps", "acceleration_mps2", "drive", "gradient_permille", "curve_radius_m", "tunnel", "neutral_section", "electrified"];
+    let names = [
+        "time_s",
+        "position_m",
+        "speed_mps",
+        "acceleration_mps2",
+        "drive",
+        "gradient_permille",
+        "curve_radius_m",
+        "tunnel",
+        "neutral_section",
+        "electrified",
+        "receptivity_kw",
+    ];
     let mut cols = vec![Vec::with_capacity(samples.len()); names.len()];
     for x in samples {
         let st = &x.step;
         let radius = if st.radius.is_finite() { st.radius } else { railwatt_core::profile::STRAIGHT_M };
         let flag = |b: bool| if b { 1.0 } else { 0.0 };
-        let row = [x.t, x.s, x.v, x.a, st.drive as u8 as f64, st.gradient_permille, radius, flag(st.tunnel), flag(st.neutral), flag(st.electrified)];
+        let row = [
+            x.t,
+            x.s,
+            x.v,
+            x.a,
+            st.drive as u8 as f64,
+            st.gradient_permille,
+            radius,
+            flag(st.tunnel),
+            flag(st.neutral),
+            flag(st.electrified),
+            st.receptivity_w * 1e-3,
+        ];
         for (c, v) in cols.iter_mut().zip(row) {
             c.push(v);
         }
@@ -127,7 +150,7 @@ fn case_from(text: &str) -> PyResult<CaseSpec> {
 /// run_case(case_json, profile=None) -> (steps or None, plan_summary_json or None, names, data, summary_json, used_json)
 ///
 /// `case`: a [`CaseSpec`] as JSON. `profile` maps column names (`time_s`, `speed_mps`, optional
-/// `position_m`, `gradient_permille`, `curve_radius_m`, `tunnel`, `neutral_section`,
+/// `position_m`, `gradient_permille`, `curve_radius_m`, `tunnel`, `neutral_section`, `receptivity_kw`,
 /// `electrified`) to little-endian float64 bytes; it is simulated when the case has no track.
 /// `data` holds every result column one after the other, one float64 per step. `used`: the
 /// documents as used (train, topology, options, plan_options), every override applied.
@@ -208,6 +231,7 @@ fn profile_from_dict(profile: &Bound<'_, PyDict>) -> PyResult<ProfileSpec> {
         tunnel: flags(profile, "tunnel")?,
         neutral_section: flags(profile, "neutral_section")?,
         electrified: flags(profile, "electrified")?,
+        receptivity_kw: column(profile, "receptivity_kw")?,
     })
 }
 

@@ -28,6 +28,7 @@ PROFILE_COLUMNS = (
     "tunnel",
     "neutral_section",
     "electrified",
+    "receptivity_kw",
 )
 
 

@@ -1,6 +1,6 @@
 """Speed profiles from CSV or XLSX: columns ``time_s`` and ``speed_kmh`` or ``speed_mps`` (both, when
 they agree), optionally ``position_m``, ``gradient_permille``, ``curve_radius_m``, ``tunnel``,
-``neutral_section``, ``electrified``. A trajectory that ``railwatt plan --out`` wrote reads back as it
+``neutral_section``, ``electrified``, ``receptivity_kw`` (empty: the train's). A trajectory that ``railwatt plan --out`` wrote reads back as it
 is (its ``acceleration_mps2`` and ``drive`` are the plan's own, derived from the speeds: read, not
 used), and so does the manual's Table 2 layout (``time``, ``position``, ``speed`` in m/s,
 ``acceleration``)."""
@@ -19,7 +19,9 @@ import numpy as np
 from ..errors import SpecError
 from .documents import check_readable
 
-NUMERIC = ("time_s", "speed_kmh", "speed_mps", "position_m", "gradient_permille", "curve_radius_m")
+NUMERIC = ("time_s", "speed_kmh", "speed_mps", "position_m", "gradient_permille", "curve_radius_m", "receptivity_kw")
+# columns whose empty cells mean "the train's" (read as NaN)
+MAY_BE_EMPTY = ("receptivity_kw",)
 FLAGS = ("tunnel", "neutral_section", "electrified")
 # what a plan's trajectory carries beside the profile: the step's acceleration and its mode
 DERIVED = ("acceleration_mps2", "drive")
@@ -72,6 +74,9 @@ def profile_from_table(df: pd.DataFrame, file: str) -> dict[str, np.ndarray]:
             continue
         values = pd.to_numeric(df[col], errors="coerce").to_numpy(dtype=float)
         bad = np.flatnonzero(~np.isfinite(values))
+        if col in MAY_BE_EMPTY:
+            empty = df[col].isna().to_numpy() | (df[col].astype(str).str.strip() == "").to_numpy()
+            bad = bad[~empty[bad]]
         if bad.size:
             i = int(bad[0])
             issues.append((file, f"{col}[row {i + 2}]", f"{df[col].iloc[i]!r} is not a finite number"))

@@ -26,8 +26,9 @@ COLUMNS = (
     "tunnel",
     "neutral_section",
     "electrified",
+    "receptivity_kw",
 )
-NUMERIC = COLUMNS[1:9]
+NUMERIC = (*COLUMNS[1:9], "receptivity_kw")
 
 
 def read_track(path: str | Path) -> dict[str, Any]:

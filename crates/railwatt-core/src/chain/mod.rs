@@ -94,8 +94,10 @@ pub struct Chain {
     cooled_loop: Vec<(usize, f64)>,
     /// DC-side demand of the rheostat branch at zero dissipation (its converter's idle losses).
     rheostat_idle_w: f64,
-    /// Largest regenerated power the catenary accepts (W, magnitude; infinite when unlimited).
+    /// Largest regenerated power the catenary accepts (W, magnitude; infinite when unlimited): the
+    /// train's, where the track gives none; and where it caps.
     pub receptivity_w: f64,
+    pub receptivity_at: crate::spec::ReceptivityAt,
     /// Normalised motor speed per m/s of train speed.
     pub speed_pu_per_mps: f64,
     /// Motor speed in rad/s per m/s of train speed.

@@ -7,7 +7,7 @@
 
 use super::{Chain, NodeModel};
 use crate::control::{Split, TractionGroups};
-use crate::spec::StorageControl;
+use crate::spec::{ReceptivityAt, StorageControl};
 use crate::storage::{Limits, Outcome, UnitState};
 
 /// Working state of one chain, reused from step to step.
@@ -19,6 +19,9 @@ pub struct State {
     pub cooling_w: f64,
     /// Demand that could not be served (neutral section), W.
     pub unserved_w: f64,
+    /// The catenary's receptivity for the step being solved, W (infinite: unlimited), set by the
+    /// caller (the track's, else the chain's own).
+    pub receptivity_w: f64,
     /// Power dissipated in the rheostat, W.
     pub rheostat_w: f64,
     /// Slope dF/dc of the cooling fixed point seen last, to start the next solve.
@@ -57,11 +60,11 @@ const COOL_TOL_ABS: f64 = 1e-6;
 const COOL_TOL_REL: f64 = 1e-9;
 const COOL_MAX_ITER: u32 = 60;
 
-/// The inputs of a solve: the bits of `p_ed`, `w_pu` and `dt`, and `neutral`.
-type Inputs = (u64, u64, u64, bool);
+/// The inputs of a solve: the bits of `p_ed`, `w_pu`, `dt` and the receptivity, and `neutral`.
+type Inputs = (u64, u64, u64, u64, bool);
 
-fn inputs(p_ed: f64, w_pu: f64, dt: f64, neutral: bool) -> Inputs {
-    (p_ed.to_bits(), w_pu.to_bits(), dt.to_bits(), neutral)
+fn inputs(p_ed: f64, w_pu: f64, dt: f64, receptivity_w: f64, neutral: bool) -> Inputs {
+    (p_ed.to_bits(), w_pu.to_bits(), dt.to_bits(), receptivity_w.to_bits(), neutral)
 }
 
 /// The cooling loop's tolerance for a solve at `p_ed` started from the cooling demand `c0`.
@@ -84,6 +87,7 @@ impl Chain {
             cooling_before_w: 0.0,
             last_inputs: None,
             unserved_w: 0.0,
+            receptivity_w: self.receptivity_w,
             rheostat_w: 0.0,
             iterations: 0,
             converged: true,
@@ -158,7 +162,7 @@ impl Chain {
     /// cooling demand, pass once through the same blocks with the same values and stop there, so
     /// the result is the same to the bit.
     pub fn solve_limited(&self, st: &mut State, p_ed: f64, w_pu: f64, neutral: bool, dt: f64) -> Option<f64> {
-        let key = inputs(p_ed, w_pu, dt, neutral);
+        let key = inputs(p_ed, w_pu, dt, st.receptivity_w, neutral);
         if self.reuse_repeated_steps
             && st.unlimited
             && st.last_inputs == Some(key)
@@ -186,7 +190,7 @@ impl Chain {
     /// caller must reduce the electrodynamic braking.
     pub fn solve(&self, st: &mut State, p_ed: f64, w_pu: f64, neutral: bool, dt: f64) -> bool {
         st.unlimited = false;
-        let key = inputs(p_ed, w_pu, dt, neutral);
+        let key = inputs(p_ed, w_pu, dt, st.receptivity_w, neutral);
         let repeat = st.last_inputs == Some(key);
         st.last_inputs = Some(key);
         for (u, unit) in self.storages.iter().enumerate() {
@@ -328,10 +332,16 @@ impl Chain {
             excess = (-dc_in).max(0.0);
         } else {
             let mut x = dc_in;
-            if dc_in < 0.0 && self.receptivity_w.is_finite() {
-                let target = -self.receptivity_w;
-                if self.upstream(st, dc_in, w_pu) < target {
-                    x = self.solve_receptivity(st, dc_in, target, w_pu);
+            if dc_in < 0.0 && st.receptivity_w.is_finite() {
+                let target = -st.receptivity_w;
+                match self.receptivity_at {
+                    ReceptivityAt::Pantograph => {
+                        if self.upstream(st, dc_in, w_pu) < target {
+                            x = self.solve_receptivity(st, dc_in, target, w_pu);
+                        }
+                    }
+                    // eq. (42): the DC link gives the catenary at most the receptivity
+                    ReceptivityAt::DcLink => x = dc_in.max(target),
                 }
             }
             excess = x - dc_in;

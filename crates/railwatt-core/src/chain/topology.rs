@@ -411,6 +411,7 @@ fn order(train: &TrainSpec, topology: &TopologySpec, tree: Tree, data: BlockData
         cooled_loop,
         rheostat_idle_w,
         receptivity_w,
+        receptivity_at: Default::default(),
         speed_pu_per_mps: motor_rad_s_per_mps / motor_speed_max,
         motor_rad_s_per_mps,
         traction: None,

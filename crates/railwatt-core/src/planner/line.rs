@@ -18,6 +18,8 @@ pub struct Line {
     pub tunnel: Vec<bool>,
     pub neutral: Vec<bool>,
     pub electrified: Vec<bool>,
+    /// The catenary's receptivity, W (NaN: the train's).
+    pub receptivity: Vec<f64>,
     /// Station rows: (row index, position m).
     pub stations: Vec<(usize, f64)>,
 }
@@ -37,6 +39,7 @@ impl Line {
             tunnel: Vec::with_capacity(n),
             neutral: Vec::with_capacity(n),
             electrified: Vec::with_capacity(n),
+            receptivity: Vec::with_capacity(n),
             stations: rows.iter().enumerate().filter(|(_, r)| r.is_stop()).map(|(i, _)| (i, pos[i])).collect(),
         };
         for i in 0..n {
@@ -48,6 +51,7 @@ impl Line {
             line.tunnel.push(r.tunnel);
             line.neutral.push(r.neutral_section);
             line.electrified.push(r.is_electrified());
+            line.receptivity.push(r.receptivity_kw.map_or(f64::NAN, |x| x * 1e3));
         }
         line
     }

@@ -32,6 +32,8 @@ pub struct Step {
     pub tunnel: bool,
     pub neutral: bool,
     pub electrified: bool,
+    /// The catenary's receptivity, W (NaN: the train's).
+    pub receptivity_w: f64,
 }
 
 impl Step {
@@ -260,6 +262,7 @@ pub fn plan_with(veh: &Vehicle, track: &TrackSpec, opts: &PlanOptions, pantograp
                 tunnel: grid.tunnel[k],
                 neutral: grid.neutral[k],
                 electrified: grid.electrified[k],
+                receptivity_w: line.receptivity[line.segment(0.5 * (grid.s[k] + grid.s[k + 1]))],
             });
             t += dt;
         }
@@ -299,6 +302,7 @@ pub fn plan_with(veh: &Vehicle, track: &TrackSpec, opts: &PlanOptions, pantograp
                 tunnel: line.tunnel[seg],
                 neutral: line.neutral[seg],
                 electrified: line.electrified[seg],
+                receptivity_w: line.receptivity[seg],
             });
             t += dwell;
         }
@@ -405,12 +409,18 @@ impl Plan {
             tunnel: Some(Vec::with_capacity(n + 1)),
             neutral_section: Some(Vec::with_capacity(n + 1)),
             electrified: Some(Vec::with_capacity(n + 1)),
+            receptivity_kw: Some(Vec::with_capacity(n + 1)),
         };
         let push = |p: &mut ProfileSpec, t: f64, v: f64, st: &Step, s: f64| {
             p.time_s.push(t);
             p.speed_mps.push(v);
             let radius = if st.radius.is_finite() { st.radius } else { crate::profile::STRAIGHT_M };
-            for (col, x) in [(&mut p.position_m, s), (&mut p.gradient_permille, st.gradient_permille), (&mut p.curve_radius_m, radius)] {
+            for (col, x) in [
+                (&mut p.position_m, s),
+                (&mut p.gradient_permille, st.gradient_permille),
+                (&mut p.curve_radius_m, radius),
+                (&mut p.receptivity_kw, st.receptivity_w * 1e-3),
+            ] {
                 if let Some(c) = col.as_mut() {
                     c.push(x);
                 }

@@ -41,6 +41,7 @@ impl Model {
         let topology = chain::specialise(topology, train, options)?;
         let mut chain = chain::compile(train, &topology, options.season)?;
         chain.storage_control = options.storage_control.clone();
+        chain.receptivity_at = options.receptivity_at;
         chain.storage_order = chain::storage_order(&chain, options.storage_control.priority);
         chain::configure_traction(&mut chain, train, options.partial_switch_off, options.load_distribution)?;
         Ok(Model { train_name: train.name.clone(), vehicle: Vehicle::from_spec(&train.vehicle), chain, season: options.season })
@@ -92,6 +93,8 @@ fn run(model: &Model, traj: &Trajectory, look: &mut Lookahead, mut recorder: Opt
     let adhesion_n = (veh.adhesion_traction * veh.traction_mass * G, veh.adhesion_braking * veh.traction_mass * G);
     for i in 0..traj.steps() {
         look.set(i, &mut st);
+        let r = traj.receptivity_w[i];
+        st.receptivity_w = if r.is_nan() { ch.receptivity_w } else { r };
         let step = solve_step(model, traj, &mut st, i, adhesion_n)?;
         match recorder.as_deref_mut() {
             Some(r) => {

@@ -28,6 +28,7 @@ pub(crate) fn restore_energy(model: &Model, end: &State, rates_w: &[f64]) -> Opt
     let start: Vec<f64> = ch.storages.iter().map(|u| u.model.soc(&u.model.initial())).collect();
     let mut st = end.clone();
     st.storage_reference.copy_from_slice(&start);
+    st.receptivity_w = f64::INFINITY;
     // the train standing with its storage idle
     ch.restoring = Some(vec![0.0; rates_w.len()]);
     let mut idle = st.clone();

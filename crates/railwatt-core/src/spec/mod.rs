@@ -14,7 +14,7 @@ pub mod track;
 pub mod train;
 
 pub use efficiency::EfficiencySpec;
-pub use options::{AuxConnection, Season, SimulationOptions, Smoothing, StorageChoice, StorageControl, StoragePriority};
+pub use options::{AuxConnection, ReceptivityAt, Season, SimulationOptions, Smoothing, StorageChoice, StorageControl, StoragePriority};
 pub use profile::ProfileSpec;
 pub use topology::{BlockSpec, TopologySpec};
 pub use train::{ComponentSpec, EffortSpec, InfrastructureSpec, ResistanceSpec, TrainSpec, VehicleSpec};

@@ -168,6 +168,16 @@ impl Default for StorageControl {
     }
 }
 
+/// Where the catenary's receptivity caps what goes back: at the pantograph, or at the DC link's
+/// output as eq. (42) writes it.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, Default, PartialEq, Eq, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum ReceptivityAt {
+    #[default]
+    Pantograph,
+    DcLink,
+}
+
 #[derive(Debug, Clone, Serialize, Deserialize, Default, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SimulationOptions {
@@ -189,6 +199,10 @@ pub struct SimulationOptions {
     pub storage_control: StorageControl,
     #[serde(default)]
     pub auxiliary_connection: AuxConnection,
+    /// Where the receptivity (the track's `receptivity_kw`, else the train's) caps the power fed
+    /// back: at the pantograph, or at the DC link's output (eq. 42 as written).
+    #[serde(default)]
+    pub receptivity_at: ReceptivityAt,
 }
 
 impl SimulationOptions {

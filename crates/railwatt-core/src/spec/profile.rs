@@ -23,6 +23,9 @@ pub struct ProfileSpec {
     /// `false` where there is no catenary (traction then needs on-board storage).
     #[serde(default)]
     pub electrified: Option<Vec<bool>>,
+    /// The most power the catenary takes back, kW (NaN: the train's `infrastructure.receptivity_kw`).
+    #[serde(default)]
+    pub receptivity_kw: Option<Vec<f64>>,
 }
 
 impl ProfileSpec {
@@ -82,6 +85,7 @@ impl ProfileSpec {
         check_len(is, "tunnel", self.tunnel.as_ref().map(|v| v.len()));
         check_len(is, "neutral_section", self.neutral_section.as_ref().map(|v| v.len()));
         check_len(is, "electrified", self.electrified.as_ref().map(|v| v.len()));
+        check_len(is, "receptivity_kw", self.receptivity_kw.as_ref().map(|v| v.len()));
         if let Some(p) = &self.position_m {
             for (i, x) in p.iter().enumerate() {
                 if !x.is_finite() {
@@ -100,6 +104,11 @@ impl ProfileSpec {
         if let Some(r) = &self.curve_radius_m {
             for (i, x) in r.iter().enumerate() {
                 is.positive(&format!("curve_radius_m[{i}]"), *x);
+            }
+        }
+        if let Some(r) = &self.receptivity_kw {
+            for (i, x) in r.iter().enumerate().filter(|(_, x)| !x.is_nan()) {
+                is.non_negative_upto(&format!("receptivity_kw[{i}]"), *x, 1e6);
             }
         }
     }

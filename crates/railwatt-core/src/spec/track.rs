@@ -45,6 +45,10 @@ pub struct TrackRow {
     /// Absent or 1: under catenary; 0: no catenary (a battery train runs on its storage there).
     #[serde(default, deserialize_with = "opt_flag")]
     pub electrified: Option<bool>,
+    /// The most power the catenary takes back from this point on, kW (report Fig. 33, P_max,cat;
+    /// 0: not receptive; absent: the train's `infrastructure.receptivity_kw`).
+    #[serde(default)]
+    pub receptivity_kw: Option<f64>,
 }
 
 /// As [`flag`]; `null` is absent (not `false`: an empty cell must not take the catenary away).
@@ -150,6 +154,9 @@ impl TrackSpec {
             }
             if let Some(c) = r.curve_radius_m {
                 is.positive(&format!("{p}.curve_radius_m"), c);
+            }
+            if let Some(x) = r.receptivity_kw {
+                is.non_negative_upto(&format!("{p}.receptivity_kw"), x, 1e6);
             }
             for (name, v) in [("travel_time_s", r.travel_time_s), ("arrival_s", r.arrival_s), ("departure_s", r.departure_s)] {
                 if let Some(v) = v {

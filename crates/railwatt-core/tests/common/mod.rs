@@ -181,6 +181,7 @@ pub fn track_csv(text: &str, name: &str) -> railwatt_core::spec::track::TrackSpe
             tunnel: get("tunnel") == Some(1.0),
             neutral_section: get("neutral_section") == Some(1.0),
             electrified: get("electrified").map(|v| v == 1.0),
+            receptivity_kw: get("receptivity_kw"),
         });
     }
     TrackSpec { name: name.to_string(), source: String::new(), rows }
