@@ -19,3 +19,19 @@ def default_result():
 def assert_balanced(summary):
     assert summary["energy_balance_residual"] <= 1e-9, summary["energy_balance_residual"]
     assert summary["vehicle_balance_residual"] <= 1e-9, summary["vehicle_balance_residual"]
+
+
+def edited_track(folder, column, value, name="regional_140"):
+    """A copy of a library track in ``folder`` with ``column`` (added if missing) set in every row
+    to ``value(row)``, the row a dict of its cells; its path."""
+    import csv
+    from pathlib import Path
+
+    source = Path(railwatt.__file__).parent / "library" / "tracks" / f"{name}.csv"
+    rows = list(csv.DictReader(source.open()))
+    path = Path(folder) / f"{name}_{column}.csv"
+    with path.open("w", newline="") as f:
+        w = csv.DictWriter(f, list(dict.fromkeys([*rows[0].keys(), column])))
+        w.writeheader()
+        w.writerows({**r, column: value(r)} for r in rows)
+    return path

@@ -3,25 +3,15 @@ its row on; empty rows take the train's."""
 
 from __future__ import annotations
 
-import csv
-from pathlib import Path
-
 import numpy as np
 
 import railwatt
-
-LIBRARY = Path(railwatt.__file__).parent / "library"
+from conftest import edited_track
 
 
 def test_the_track_column_reaches_the_chain_and_the_trajectory_files(tmp_path):
-    rows = list(csv.DictReader((LIBRARY / "tracks" / "regional_140.csv").open()))
-    path = tmp_path / "regional_140_receptivity.csv"
-    with path.open("w", newline="") as f:
-        w = csv.DictWriter(f, [*rows[0].keys(), "receptivity_kw"])
-        w.writeheader()
-        for r in rows:
-            # not receptive up to Station H (km 35), the train's own (unlimited) after it
-            w.writerow({**r, "receptivity_kw": 0 if float(r["distance_km"]) < 35 else ""})
+    # not receptive up to Station H (km 35), the train's own (unlimited) after it
+    path = edited_track(tmp_path, "receptivity_kw", lambda r: 0 if float(r["distance_km"]) < 35 else "")
     r = railwatt.run(track=str(path))
     ts = r.simulation.timeseries
     x, pant, rheo = (ts[c].to_numpy() for c in ("position_m", "pantograph_kw", "rheostat_kw"))

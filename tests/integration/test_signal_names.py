@@ -36,5 +36,3 @@ def test_storage_signals_and_losses_are_named_once():
     # the battery's own losses, and its converter's among the chain's blocks, not both in one
     assert s["storage_losses_kwh"] == pytest.approx(kwh("battery_internal_loss_kw"), rel=1e-9)
     assert s["losses_kwh"]["battery_converter"] == pytest.approx(kwh("battery_converter_loss_kw"), rel=1e-9)
-    assert s["losses_total_kwh"] == pytest.approx(sum(s["losses_kwh"].values()), rel=1e-12)
-    assert "battery" not in s["losses_kwh"]

@@ -4,17 +4,15 @@ charging settles without a limit cycle, and a train without storage gets no trac
 
 from __future__ import annotations
 
-import csv
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 import railwatt
-from conftest import assert_balanced
+from conftest import assert_balanced, edited_track
 
 BATTERY = "battery_emu_15kv"
-LIBRARY = Path(railwatt.__file__).parent / "library"
 
 
 def corrected(s: dict) -> float:
@@ -96,14 +94,7 @@ def test_a_double_layer_capacitor_is_valued_both_ways():
 
 
 def gap_track(tmp_path: Path, start_km: float, end_km: float) -> Path:
-    rows = list(csv.DictReader((LIBRARY / "tracks" / "regional_140.csv").open()))
-    path = tmp_path / "regional_140_gap.csv"
-    with path.open("w", newline="") as f:
-        w = csv.DictWriter(f, [*rows[0].keys(), "electrified"])
-        w.writeheader()
-        for r in rows:
-            w.writerow({**r, "electrified": 0 if start_km <= float(r["distance_km"]) < end_km else 1})
-    return path
+    return edited_track(tmp_path, "electrified", lambda r: 0 if start_km <= float(r["distance_km"]) < end_km else 1)
 
 
 def soc_before(ts, km: float) -> float:

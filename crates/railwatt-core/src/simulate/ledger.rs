@@ -18,10 +18,11 @@ const SOC_CHANGE_WARNING: f64 = 0.01;
 pub(crate) struct Ledger {
     /// Loss of every node (blocks only), and the nodes whose losses are the traction losses.
     loss_j: Vec<f64>,
-    /// Per node (blocks only): the steps with a unit loaded beyond its map's last point (where the
-    /// map holds its last value), and the highest load seen, as a multiple of the rating.
+    /// Per node (blocks only): the load beyond which its map holds its last value (W, all units),
+    /// the steps loaded beyond it, and the highest load seen (W).
+    map_end_w: Vec<f64>,
     over_steps: Vec<usize>,
-    peak_load_pu: Vec<f64>,
+    peak_load_w: Vec<f64>,
     blocks: Vec<usize>,
     traction_nodes: Vec<usize>,
     /// The constant loads, W: base auxiliaries of the season and the on-board battery supply.
@@ -88,8 +89,9 @@ impl Ledger {
         let soc0 = ch.storages.first().map(|u| u.model.soc(&u.model.initial()));
         Ledger {
             loss_j: vec![0.0; ch.nodes.len()],
+            map_end_w: ch.nodes.iter().map(|n| n.block().map_or(f64::INFINITY, |b| b.n * b.p_max * b.map.max_power_pu())).collect(),
             over_steps: vec![0; ch.nodes.len()],
-            peak_load_pu: vec![0.0; ch.nodes.len()],
+            peak_load_w: vec![0.0; ch.nodes.len()],
             blocks: (0..ch.nodes.len()).filter(|&i| ch.nodes[i].block().is_some()).collect(),
             traction_nodes: std::iter::once(ch.motor).chain(inverter).collect(),
             p_aux_base,
@@ -145,11 +147,9 @@ impl Ledger {
         self.cooling_unconverged_steps += usize::from(!st.converged);
         for &k in &self.blocks {
             self.loss_j[k] += (st.p_out[k] - st.p_in[k]) * dt;
-            if let Some(b) = ch.nodes[k].block() {
-                let load = st.p_in[k].abs() / (b.n * b.p_max);
-                self.peak_load_pu[k] = self.peak_load_pu[k].max(load);
-                self.over_steps[k] += usize::from(load > b.map.max_power_pu() * (1.0 + 1e-9));
-            }
+            let load = st.p_in[k].abs();
+            self.peak_load_w[k] = self.peak_load_w[k].max(load);
+            self.over_steps[k] += usize::from(load > self.map_end_w[k] * (1.0 + 1e-9));
         }
         for (u, unit) in ch.storages.iter().enumerate() {
             let o = &st.storage_out[u];
@@ -303,7 +303,10 @@ impl Summary {
             .blocks
             .iter()
             .filter(|&&i| l.over_steps[i] > 0)
-            .map(|&i| Overload { id: ch.nodes[i].id.clone(), steps: l.over_steps[i], peak_load_pu: l.peak_load_pu[i] })
+            .map(|&i| {
+                let rating = ch.nodes[i].block().map_or(f64::INFINITY, |b| b.n * b.p_max);
+                Overload { id: ch.nodes[i].id.clone(), steps: l.over_steps[i], peak_load_pu: l.peak_load_w[i] / rating }
+            })
             .collect();
         s.traction_losses_kwh = l.traction_loss * k;
         s.traction_losses_all_on_kwh = l.traction_loss_all_on * k;
