@@ -111,6 +111,8 @@ pub struct Vehicle {
     pub brake: Effort,
     pub adhesion_traction: f64,
     pub adhesion_braking: f64,
+    /// Largest total brake force (electrodynamic and friction), N; infinite where not given.
+    pub brake_force_max: f64,
     /// Comfort limits (magnitudes), if given.
     pub comfort: Option<(f64, f64)>,
 }
@@ -137,6 +139,7 @@ impl Vehicle {
             brake: Effort::from_spec(&s.brake_effort),
             adhesion_traction: s.adhesion.traction_mu,
             adhesion_braking: s.adhesion.braking_mu,
+            brake_force_max: s.max_brake_force_kn.map_or(f64::INFINITY, |f| f * 1e3),
             comfort: s.comfort.as_ref().map(|c| (c.max_acceleration_mps2, c.max_deceleration_mps2)),
         }
     }

@@ -107,6 +107,13 @@ fn traction_mass_above_mass() {
 }
 
 #[test]
+fn negative_brake_force() {
+    let (mut t, g, p) = default_docs();
+    t["vehicle"]["max_brake_force_kn"] = json!(-1.0);
+    expect(&t, &g, &p, "train", "vehicle.max_brake_force_kn", "must be greater than 0");
+}
+
+#[test]
 fn topology_cycle() {
     let (t, mut g, p) = default_docs();
     // line_converter -> transformer -> line_converter

@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{assert_balanced, library, topology_json, track_csv, train, train_json};
+use common::{assert_balanced, library_track, topology_json, track_csv, train, train_json};
 use railwatt_core::planner::{plan, Mode, PlanOptions};
 use railwatt_core::vehicle::Vehicle;
 
@@ -19,7 +19,7 @@ const CASES: [(&str, &str); 9] = [
 ];
 
 fn track(name: &str) -> railwatt_core::spec::track::TrackSpec {
-    track_csv(&std::fs::read_to_string(library().join(format!("tracks/{name}.csv"))).unwrap(), name)
+    library_track(name)
 }
 
 /// The track with each section given the running time `times[i]`.
@@ -106,7 +106,7 @@ fn reference(veh: &Vehicle, k: &railwatt_core::spec::track::TrackSpec, h: f64, m
     let n = g.steps();
     let mut env = Vec::new();
     d.envelope(&g, &mut env);
-    let mut ao = SectionRun { v: Vec::new(), drive: Vec::new(), time_s: 0.0, stalled_at: None };
+    let mut ao = SectionRun::default();
     d.run(&g, DriveParams { p_va: 1.0, b_c: None }, &env, &mut ao);
     let u = ao.v.clone();
     // states of point k: 0, h, 2h, ... below u[k], and u[k]
@@ -143,11 +143,11 @@ fn reference(veh: &Vehicle, k: &railwatt_core::spec::track::TrackSpec, h: f64, m
     let controls = |kk: usize, v0: f64| -> Vec<f64> {
         let ds = g.s[kk + 1] - g.s[kk];
         if kk + 1 == n {
-            return if d.brake_step(v0, ds).min(d.coast_step(&g, kk, v0, ds)) <= 1e-6 && v0 > 0.0 { vec![0.0] } else { vec![] };
+            return if d.brake_step(&g, kk, v0, ds).min(d.coast_step(&g, kk, v0, ds)) <= 1e-6 && v0 > 0.0 { vec![0.0] } else { vec![] };
         }
         let coast = d.coast_step(&g, kk, v0, ds);
         let hi = if g.neutral[kk] { coast } else { d.traction_step(&g, kk, v0, ds, u[kk + 1]) }.min(u[kk + 1]);
-        let lo = d.brake_step(v0, ds).min(coast).min(hi);
+        let lo = d.brake_step(&g, kk, v0, ds).min(coast).min(hi);
         let mut c: Vec<f64> = (0..=m).map(|i| lo + (hi - lo) * i as f64 / m as f64).collect();
         c.extend([coast, v0].into_iter().filter(|&x| x >= lo && x <= hi));
         c.retain(|&x| x > 0.0 || v0 > 0.0);
@@ -270,6 +270,14 @@ fn matches_the_reference_on_a_real_profile() {
     against_reference("metro_750v", &k, "Yizhuang section 1");
 }
 
+/// The planned speed at position `s` (steps of constant acceleration in time: `v^2` linear in
+/// the position), m/s.
+fn speed_at(p: &railwatt_core::planner::Plan, s: f64) -> f64 {
+    let st = p.steps.iter().filter(|st| st.ds > 0.0).find(|st| st.s + st.ds >= s - 1e-9).expect("a step reaches the position");
+    let x = ((s - st.s) / st.ds).clamp(0.0, 1.0);
+    (st.v0 * st.v0 + (st.v1 * st.v1 - st.v0 * st.v0) * x).max(0.0).sqrt()
+}
+
 fn track_json(k: &railwatt_core::spec::track::TrackSpec) -> String {
     serde_json::to_string(k).unwrap()
 }
@@ -283,10 +291,10 @@ fn plans_keep_limits_comfort_timetable_and_balance() {
         let o = plan(&veh, &k, &PlanOptions { mode: Mode::EnergyOptimal, ..Default::default() }).unwrap();
         let a = plan(&veh, &k, &PlanOptions { mode: Mode::AllOut, ..Default::default() }).unwrap();
         let (a_max, b) = veh.comfort.unwrap();
-        assert_eq!(o.steps.len(), a.steps.len());
-        for (so, sa) in o.steps.iter().zip(&a.steps) {
+        for so in &o.steps {
             // the all-out drive is the braking envelope of every limit (tested with the planner)
-            assert!(so.v1 <= sa.v1 + 1e-9 && so.v0 <= sa.v0 + 1e-9, "{tn} on {kn}: {} m/s above all-out {} at {} m", so.v1, sa.v1, so.s);
+            let (u0, u1) = (speed_at(&a, so.s), speed_at(&a, so.s + so.ds));
+            assert!(so.v1 <= u1 + 1e-9 && so.v0 <= u0 + 1e-9, "{tn} on {kn}: {} m/s above all-out {u1} at {} m", so.v1, so.s);
             if so.ds > 0.0 {
                 let acc = so.acceleration();
                 assert!(acc <= a_max + 1e-9 && acc >= -b - 1e-9, "{tn} on {kn}: acceleration {acc} at {} m", so.s);
@@ -449,8 +457,8 @@ mod random_tracks {
             prop_assert_eq!(s.mode.as_str(), "energy-optimal");
             prop_assert!((s.achieved_s - t).abs() <= 1.0, "{} s for {t} s", s.achieved_s);
             let (a_max, b) = veh.comfort.unwrap();
-            for (so, sa) in o.steps.iter().zip(&a.steps) {
-                prop_assert!(so.v1 <= sa.v1 + 1e-9);
+            for so in &o.steps {
+                prop_assert!(so.v1 <= speed_at(&a, so.s + so.ds) + 1e-9);
                 let acc = so.acceleration();
                 // gravity alone may decelerate beyond the comfort limit on the steepest climbs
                 let coast = -(veh.resistance.force(0.5 * (so.v0 + so.v1), so.tunnel) + veh.gradient_force(so.gradient_permille)) / veh.mass_eff;

@@ -298,3 +298,148 @@ fn a_null_electrified_cell_keeps_the_catenary() {
     assert!(k.rows[0].is_electrified());
     assert!(!k.rows[1].is_electrified());
 }
+
+/// All-out driving integrated in time at 0.01 s, written apart from the planner: the same
+/// equations (effort curve, resistance, gradient and curve at the front of the train, the limits
+/// under the whole train, comfort limits, full braking of eqs. 57-58 with resistance and gradient)
+/// but none of its grid, steps or envelope code. The braking curve is integrated backwards in
+/// space at 0.1 m by RK4 in `v^2 / 2`, the drive forwards by the midpoint rule in time, held
+/// to the lower of the limit and the braking curve. Returns the running time of each section, s.
+fn converged_all_out(veh: &Vehicle, track: &TrackSpec) -> Vec<f64> {
+    let line = railwatt_core::planner::compile_track(track).unwrap();
+    let (a_max, b_max) = veh.comfort.unwrap();
+    let seg = |x: f64| line.segment(x);
+    let static_force = |x: f64| {
+        let i = seg(x);
+        let r = if line.radius[i] >= railwatt_core::planner::line::STRAIGHT_RADIUS_M { f64::INFINITY } else { line.radius[i] };
+        veh.gradient_force(line.gradient_permille[i]) + veh.curve_force(r)
+    };
+    let limit = |x: f64| {
+        let (i0, i1) = (seg((x - veh.length).max(line.start[0])), seg(x));
+        (i0..=i1).map(|i| line.limit[i]).fold(veh.max_speed, f64::min)
+    };
+    let accel = |v: f64, x: f64| {
+        let i = seg(x);
+        let f_t = if line.neutral[i] { 0.0 } else { veh.traction_max(v) };
+        ((f_t - veh.resistance.force(v, line.tunnel[i]) - static_force(x)) / veh.mass_eff).min(a_max)
+    };
+    let decel = |v: f64, x: f64| ((veh.brake_force_max + veh.resistance.force(v, line.tunnel[seg(x)]) + static_force(x)) / veh.mass_eff).min(b_max);
+    let mut times = Vec::new();
+    for pair in line.stations.windows(2) {
+        let (sa, sb) = (pair[0].1, pair[1].1);
+        // the braking curve as w = v^2 / 2 at every h metres, backwards from the stop
+        let h = 0.1;
+        let n = ((sb - sa) / h).ceil() as usize;
+        let h = (sb - sa) / n as f64;
+        let mut w = vec![0.0; n + 1];
+        for i in (0..n).rev() {
+            let x = sb - (n - i) as f64 * h;
+            let (w1, x1) = (w[i + 1], x + h);
+            let f = |w: f64, x: f64| decel((2.0 * w.max(0.0)).sqrt(), x);
+            let k1 = f(w1, x1);
+            let k2 = f(w1 + 0.5 * h * k1, x1 - 0.5 * h);
+            let k3 = f(w1 + 0.5 * h * k2, x1 - 0.5 * h);
+            let k4 = f(w1 + h * k3, x);
+            let wl = 0.5 * limit(x).powi(2);
+            w[i] = (w1 + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)).min(wl);
+        }
+        let curve = |x: f64| {
+            let u = ((x - sa) / h).clamp(0.0, n as f64);
+            let i = (u.floor() as usize).min(n - 1);
+            let f = u - i as f64;
+            (2.0 * (w[i] * (1.0 - f) + w[i + 1] * f).max(0.0)).sqrt()
+        };
+        let cap = |x: f64| limit(x).min(curve(x));
+        let dt = 0.01;
+        let (mut x, mut v, mut t) = (sa, 0.0, 0.0);
+        loop {
+            let a0 = accel(v, x);
+            let a1 = accel(v + 0.5 * dt * a0, x + 0.5 * dt * v);
+            let mut v1 = (v + dt * a1).max(0.0);
+            let mut x1 = x + 0.5 * (v + v1) * dt;
+            if v1 > cap(x1) {
+                for _ in 0..4 {
+                    v1 = cap(x1);
+                    x1 = x + 0.5 * (v + v1) * dt;
+                }
+            }
+            if x1 >= sb || v1 <= 0.0 && x > sa {
+                // the last stretch to the stop at the deceleration it ends with
+                t += 2.0 * (sb - x) / v;
+                break;
+            }
+            (x, v, t) = (x1, v1, t + dt);
+        }
+        times.push(t);
+    }
+    times
+}
+
+#[test]
+fn all_out_running_times_equal_a_converged_integration() {
+    let mut freight = train("freight_traxx_15kv").vehicle;
+    // brakes weaker than the comfort limit on the descents: braking capability decides there
+    freight.max_brake_force_kn = Some(freight.mass_t * 0.3);
+    let cases = [
+        (Vehicle::from_spec(&train("regional_emu_15kv").vehicle), "stgallen_wil"),
+        (Vehicle::from_spec(&freight), "fribourg_bern_freight"),
+        (Vehicle::from_spec(&train("metro_750v").vehicle), "yizhuang_metro"),
+        (Vehicle::from_spec(&train("high_speed_25kv").vehicle), "high_speed_line"),
+    ];
+    for (veh, name) in &cases {
+        let track = library_track(name);
+        let reference = converged_all_out(veh, &track);
+        // within 0.05 % at 20 m steps and 0.01 % at the default 5 m and below
+        for (step, tol) in [(20.0, 5e-4), (5.0, 1e-4), (1.0, 1e-4)] {
+            let p = plan(veh, &track, &PlanOptions { mode: Mode::AllOut, max_step_m: step, ..Default::default() }).unwrap();
+            for (s, r) in p.sections.iter().zip(&reference) {
+                let gap = s.achieved_s / r - 1.0;
+                println!("{name} {} -> {} at {step} m: {:.3} s, converged {r:.3} s ({:+.4} %)", s.from, s.to, s.achieved_s, 100.0 * gap);
+                assert!(gap.abs() <= tol, "{name} {} -> {} at {step} m steps: {} s against {r} s", s.from, s.to, s.achieved_s);
+            }
+        }
+    }
+}
+
+#[test]
+fn brakes_weaker_than_the_comfort_limit_brake_earlier_and_softer() {
+    // no resistance: on a descent of 10 per mille, full braking with force F decelerates at
+    // (F - M g 0.01) / M_eff; with F / M_eff = 0.5 m/s2 that is below the comfort limit 0.8
+    let (a, b) = (0.5, 0.8);
+    let mut veh = ideal_vehicle(a, b);
+    let mut track = flat_track(3.0, 72.0, 1e6);
+    track.rows[0].height_m = Some(30.0);
+    track.rows[1].height_m = Some(0.0);
+    let comfort = plan(&veh, &track, &opts(Mode::AllOut)).unwrap();
+    veh.brake_force_max = 0.5 * veh.mass_eff;
+    let weak = plan(&veh, &track, &opts(Mode::AllOut)).unwrap();
+    let d = 0.5 - railwatt_core::vehicle::G * 0.01 * veh.mass / veh.mass_eff;
+    let v = 20.0;
+    let s_brake = v * v / (2.0 * d);
+    let braking: Vec<_> = weak.steps.iter().filter(|s| s.drive == Drive::Brake).collect();
+    assert!((braking[0].s - (3000.0 - s_brake)).abs() < 1e-6, "braking starts at {} m, by hand {} m", braking[0].s, 3000.0 - s_brake);
+    for st in &braking {
+        // every braking step at the hand-computed deceleration, the last one stops at the station
+        assert!((st.acceleration() + d).abs() < 1e-9, "{} m/s2 at {} m", st.acceleration(), st.s);
+        assert!((st.v1 - (2.0 * d * (3000.0 - st.s - st.ds)).max(0.0).sqrt()).abs() < 1e-6, "at {} m", st.s);
+    }
+    let first_comfort = comfort.steps.iter().find(|s| s.drive == Drive::Brake).unwrap();
+    assert!(braking[0].s < first_comfort.s - 100.0);
+    // the time by hand: accelerating on the descent, cruising, braking at d
+    let a_acc = a; // the comfort limit binds: the effort curve gives far more
+    let s_acc = v * v / (2.0 * a_acc);
+    let t = v / a_acc + (3000.0 - s_acc - s_brake) / v + v / d;
+    assert!((weak.duration_s - t).abs() < 1e-6, "{} s, by hand {t} s", weak.duration_s);
+}
+
+#[test]
+fn brakes_that_cannot_hold_the_train_are_refused_by_name() {
+    let mut veh = ideal_vehicle(0.5, 0.8);
+    let mut track = flat_track(3.0, 72.0, 1e6);
+    track.rows[0].height_m = Some(90.0);
+    track.rows[1].height_m = Some(0.0);
+    // 30 per mille down needs M g 0.03 to stand still
+    veh.brake_force_max = 0.5 * veh.mass * railwatt_core::vehicle::G * 0.03;
+    let e = plan(&veh, &track, &opts(Mode::AllOut)).unwrap_err();
+    assert!(e.issues().iter().any(|i| i.doc == "train" && i.path == "vehicle.max_brake_force_kn" && i.message.contains("cannot hold the train")), "{e}");
+}

@@ -281,7 +281,9 @@ impl Chain {
         let p = st.p_out[self.gearbox];
         let split = tg.choose(mb, ib, p, w_pu);
         let (mo, io) = tg.outputs(mb, ib, &split, w_pu);
-        st.p_in[tg.motor] = p;
+        // all groups off: no demand, the shaft power is the rounding of a coasting step (nW),
+        // which the motors neither take nor lose
+        st.p_in[tg.motor] = if split.k == 0 { 0.0 } else { p };
         st.p_out[tg.motor] = mo;
         st.p_in[tg.inverter] = mo;
         st.p_out[tg.inverter] = io;

@@ -167,6 +167,20 @@ pub fn plan_with(veh: &Vehicle, track: &TrackSpec, opts: &PlanOptions, pantograp
     for pair in line.stations.windows(2) {
         let ((ia, sa), (ib, sb)) = (pair[0], pair[1]);
         let grid = SectionGrid::new(&line, veh, sa, sb, opts.max_step_m);
+        if let Some((k, need)) = driver.brakes_fail(&grid) {
+            return Err(Error::spec(
+                "train",
+                "vehicle.max_brake_force_kn",
+                format!(
+                    "{:.0} kN cannot hold the train on the descent at km {:.3} (section {} -> {}): it needs more than {:.0} kN",
+                    veh.brake_force_max / 1e3,
+                    grid.s[k] / 1e3,
+                    name(ia),
+                    name(ib),
+                    need / 1e3
+                ),
+            ));
+        }
         let (env, all_out) = driver.all_out(&grid);
         if let Some(x) = all_out.stalled_at {
             let k = grid.s.partition_point(|&s| s <= x).saturating_sub(1).min(grid.steps() - 1);
@@ -245,26 +259,35 @@ pub fn plan_with(veh: &Vehicle, track: &TrackSpec, opts: &PlanOptions, pantograp
     for (w, (sec, (run, used, params, price))) in secs.iter().zip(&driven).enumerate() {
         let grid = &sec.grid;
         let first_step = steps.len();
+        let mut splits = run.split.iter().peekable();
         for k in 0..grid.steps() {
-            let (v0, v1) = (run.v[k], run.v[k + 1]);
-            let ds = grid.s[k + 1] - grid.s[k];
-            let dt = 2.0 * ds / (v0 + v1);
-            steps.push(Step {
-                t,
-                dt,
-                s: grid.s[k],
-                ds,
-                v0,
-                v1,
-                drive: run.drive[k],
-                gradient_permille: grid.gradient_permille[k],
-                radius: grid.radius[k],
-                tunnel: grid.tunnel[k],
-                neutral: grid.neutral[k],
-                electrified: grid.electrified[k],
-                receptivity_w: line.receptivity[line.segment(0.5 * (grid.s[k] + grid.s[k + 1]))],
-            });
-            t += dt;
+            let mut step = |s: f64, s1: f64, v0: f64, v1: f64, drive: Drive| {
+                let ds = s1 - s;
+                let dt = 2.0 * ds / (v0 + v1);
+                steps.push(Step {
+                    t,
+                    dt,
+                    s,
+                    ds,
+                    v0,
+                    v1,
+                    drive,
+                    gradient_permille: grid.gradient_permille[k],
+                    radius: grid.radius[k],
+                    tunnel: grid.tunnel[k],
+                    neutral: grid.neutral[k],
+                    electrified: grid.electrified[k],
+                    receptivity_w: line.receptivity[line.segment(0.5 * (grid.s[k] + grid.s[k + 1]))],
+                });
+                t += dt;
+            };
+            match splits.next_if(|sp| sp.k == k) {
+                Some(sp) => {
+                    step(grid.s[k], sp.s, run.v[k], sp.v, sp.before);
+                    step(sp.s, grid.s[k + 1], sp.v, run.v[k + 1], run.drive[k]);
+                }
+                None => step(grid.s[k], grid.s[k + 1], run.v[k], run.v[k + 1], run.drive[k]),
+            }
         }
         let achieved = run.time_s;
         // in a total-time plan the section's time is what the planner gave it

@@ -7,8 +7,8 @@
 //! which is what distributing the time over the sections for the least total energy means).
 //!
 //! The state at a grid point is the speed; a step's control is the speed at its end, anywhere
-//! between what the service brake and what full traction (the planner's own rule: the effort curve
-//! at the highest speed of the step, the comfort acceleration, the power cap off the wire) reach,
+//! between what full braking and what full traction (the planner's own rules: the effort curve or
+//! the brakes at the mean speed of the step, the comfort limits, the power cap off the wire) reach,
 //! coasting and holding the speed included exactly. No structure is imposed: maximum traction,
 //! cruising and partial traction, coasting and braking come out of the optimisation, on any mix of
 //! gradients, curves, speed limits (with the train length), tunnels and neutral sections (no
@@ -170,7 +170,7 @@ impl StepCost<'_> {
     }
 }
 
-/// The speeds step `k` can end at from `v0`: coasting, the lowest (service brake or coasting) and
+/// The speeds step `k` can end at from `v0`: coasting, the lowest (full braking or coasting) and
 /// the highest (full traction, coasting on a neutral section; under the all-out speed `u`).
 struct Reach {
     coast: f64,
@@ -183,7 +183,7 @@ fn reach(driver: &Driver, g: &SectionGrid, u: &[f64], k: usize, v0: f64) -> Reac
     let ds = g.s[k + 1] - g.s[k];
     let coast = driver.coast_step(g, k, v0, ds);
     let highest = if g.neutral[k] { coast } else { driver.traction_step(g, k, v0, ds, u[k + 1]) }.min(u[k + 1]);
-    Reach { coast, lowest: driver.brake_step(v0, ds).min(coast), highest }
+    Reach { coast, lowest: driver.brake_step(g, k, v0, ds).min(coast), highest }
 }
 
 /// The least speed that counts as moving where a standstill would be a dead end, m/s.
@@ -488,7 +488,7 @@ impl<'a> Dp<'a> {
         let g = self.grid;
         let veh = self.driver.veh;
         let n = g.steps();
-        let mut run = SectionRun { v: Vec::with_capacity(n + 1), drive: Vec::with_capacity(n), time_s: 0.0, stalled_at: None };
+        let mut run = SectionRun { v: Vec::with_capacity(n + 1), drive: Vec::with_capacity(n), ..Default::default() };
         run.v.push(0.0);
         let (mut t, mut e) = (0.0, 0.0);
         let f_tol = 1e-4 * veh.mass * G;

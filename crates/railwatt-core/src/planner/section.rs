@@ -2,6 +2,7 @@
 //! envelope computed backwards from the stop and from every drop of the speed limit.
 
 use super::line::SectionGrid;
+use crate::numeric::{bisect, illinois};
 use crate::vehicle::Vehicle;
 
 /// Driving mode of a step.
@@ -35,11 +36,14 @@ pub struct DriveParams {
     pub b_c: Option<f64>,
 }
 
+/// Most passes of the fixed-point iteration of a step (it converges to 1e-13 in two or three).
+const MEAN_SPEED_ITERATIONS: usize = 8;
+
 /// The dynamics the driver works with.
 pub struct Driver<'a> {
     pub veh: &'a Vehicle,
     pub a_max: f64,
-    /// Service deceleration (magnitude).
+    /// Comfort limit of the deceleration (`a_min,pax` of eq. 58, magnitude).
     pub b: f64,
     /// While coasting, traction comes back to hold this fraction of the desired speed.
     pub remotor_fraction: f64,
@@ -48,13 +52,25 @@ pub struct Driver<'a> {
 }
 
 /// Speeds at the grid points and the mode of each step.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct SectionRun {
     pub v: Vec<f64>,
     pub drive: Vec<Drive>,
+    /// Steps in which braking starts: the step, the position and speed where the drive meets the
+    /// braking curve, and the drive before it (`drive` holds [`Drive::Brake`], the rest of the step).
+    pub split: Vec<Split>,
     pub time_s: f64,
     /// First position where the train could not go on (a gradient too steep to climb).
     pub stalled_at: Option<f64>,
+}
+
+/// Where braking starts inside a step.
+#[derive(Debug, Clone, Copy)]
+pub struct Split {
+    pub k: usize,
+    pub s: f64,
+    pub v: f64,
+    pub before: Drive,
 }
 
 impl Driver<'_> {
@@ -62,8 +78,9 @@ impl Driver<'_> {
     #[inline]
     fn accel(&self, g: &SectionGrid, k: usize, v: f64) -> f64 {
         let mut f_t = self.veh.traction_max(v);
-        if !g.electrified[k] && v > 0.0 {
-            f_t = f_t.min(self.p_max_unelectrified / v);
+        if !g.electrified[k] {
+            // the power cap off the wire; none at all without power, at a standstill too
+            f_t = if self.p_max_unelectrified <= 0.0 { 0.0 } else { f_t.min(self.p_max_unelectrified / v) };
         }
         let f = f_t - self.veh.resistance.force(v, g.tunnel[k]) - g.f_static[k];
         (f / self.veh.mass_eff).min(self.a_max)
@@ -74,44 +91,82 @@ impl Driver<'_> {
         -(self.veh.resistance.force(v, g.tunnel[k]) + g.f_static[k]) / self.veh.mass_eff
     }
 
-    /// Speed after step `k` of length `ds` at acceleration `a` (0 if the train would stop).
+    /// Speed after `ds` metres from `v0` at constant acceleration `a` (0 if the train would stop).
     #[inline]
     fn advance(v0: f64, a: f64, ds: f64) -> f64 {
         (v0 * v0 + 2.0 * a * ds).max(0.0).sqrt()
     }
 
-    /// Speed after `len` metres of step `k` from `va` under full traction, at most `cap`: the
-    /// acceleration is evaluated at the highest speed of the stretch, so that the effort curve holds
-    /// everywhere in it.
+    /// Speed after `len` metres from `v0` at the constant acceleration that `accel` gives at the
+    /// step's mean speed: the convention of the simulation (forces at the mean speed), and a
+    /// second-order rule, so that running times converge with the step length. Run backwards (from
+    /// the end speed, `accel` the deceleration) it gives the start speed of a braking step. Fixed-point
+    /// iteration: a contraction, since the acceleration changes little over a step.
+    #[inline]
+    fn mean_speed_step(v0: f64, len: f64, accel: impl Fn(f64) -> f64) -> f64 {
+        let end = |v1: f64| Self::advance(v0, accel(0.5 * (v0 + v1)), len);
+        let mut v1 = Self::advance(v0, accel(v0), len);
+        for _ in 0..MEAN_SPEED_ITERATIONS {
+            let next = end(v1);
+            if (next - v1).abs() <= 1e-13 * (1.0 + next) {
+                return next;
+            }
+            v1 = next;
+        }
+        // no contraction (the acceleration changes steeply with the speed, near a standstill):
+        // the root of v1 - end(v1), which is <= 0 at 0 and > 0 high enough (forces are bounded)
+        let gap = |v: f64| v - end(v);
+        let mut hi = v1.max(v0).max(1.0);
+        for _ in 0..64 {
+            if gap(hi) > 0.0 {
+                break;
+            }
+            hi *= 2.0;
+        }
+        let (g0, ghi) = (gap(0.0), gap(hi));
+        if g0 >= 0.0 || ghi <= 0.0 {
+            return if g0 >= 0.0 { 0.0 } else { hi };
+        }
+        let tol = 1e-13 * (1.0 + hi);
+        illinois(0.0, g0, hi, ghi, tol, tol, 200, |v| Ok::<_, std::convert::Infallible>(gap(v))).unwrap_or(v1)
+    }
+
+    /// Full braking at speed `v` on step `k` (a deceleration, magnitude; eqs. 57-58): the comfort
+    /// limit, or less where the train's brakes, with the resistance and the gradient, cannot give it.
+    #[inline]
+    fn decel(&self, g: &SectionGrid, k: usize, v: f64) -> f64 {
+        let f = self.veh.brake_force_max + self.veh.resistance.force(v, g.tunnel[k]) + g.f_static[k];
+        (f / self.veh.mass_eff).min(self.b)
+    }
+
+    /// Speed after `len` metres of step `k` from `va` under full traction, at most `cap`.
     #[inline]
     pub fn traction_step(&self, g: &SectionGrid, k: usize, va: f64, len: f64, cap: f64) -> f64 {
-        let a0 = self.accel(g, k, va);
-        let v1p = Self::advance(va, a0, len).min(cap.max(0.0));
-        let a = self.accel(g, k, v1p.max(va));
-        Self::advance(va, a, len).min(cap.max(0.0))
+        Self::mean_speed_step(va, len, |v| self.accel(g, k, v)).min(cap.max(0.0))
     }
 
-    /// Speed after `len` metres of step `k` from `va` without traction or brakes (the resistance
-    /// at the mean speed of the stretch: two fixed-point passes).
+    /// Speed after `len` metres of step `k` from `va` without traction or brakes.
     #[inline]
     pub fn coast_step(&self, g: &SectionGrid, k: usize, va: f64, len: f64) -> f64 {
-        let mut a = self.coast(g, k, va);
-        for _ in 0..2 {
-            let v1 = Self::advance(va, a, len);
-            a = self.coast(g, k, 0.5 * (va + v1));
-        }
-        Self::advance(va, a, len)
+        Self::mean_speed_step(va, len, |v| self.coast(g, k, v))
     }
 
-    /// Speed after `len` metres from `va` braking at the service deceleration.
+    /// Speed after `len` metres of step `k` from `va` under full braking.
     #[inline]
-    pub fn brake_step(&self, va: f64, len: f64) -> f64 {
-        Self::advance(va, -self.b, len)
+    pub fn brake_step(&self, g: &SectionGrid, k: usize, va: f64, len: f64) -> f64 {
+        Self::mean_speed_step(va, len, |v| -self.decel(g, k, v))
     }
 
-    /// Largest speed at each grid point from which the train can still brake, at the service
-    /// deceleration, to every lower limit ahead and to a stop at the end. It does not depend on the
-    /// drive's parameters: the desired speed only bounds what traction aims for.
+    /// Where on the section the brakes cannot hold the train at a standstill (a descent steeper
+    /// than `max_brake_force_kn` allows): the first such step, and the force it needs, N.
+    pub fn brakes_fail(&self, g: &SectionGrid) -> Option<(usize, f64)> {
+        (0..g.steps()).find(|&k| self.veh.brake_force_max + g.f_static[k] <= 0.0).map(|k| (k, -g.f_static[k]))
+    }
+
+    /// Largest speed at each grid point from which the train can still brake, under full braking
+    /// ([`Self::brake_step`], integrated backwards), to every lower limit ahead and to a stop at
+    /// the end. It does not depend on the drive's parameters: the desired speed only bounds what
+    /// traction aims for.
     pub fn envelope(&self, g: &SectionGrid, out: &mut Vec<f64>) {
         let n = g.steps();
         out.clear();
@@ -119,7 +174,7 @@ impl Driver<'_> {
         for k in (0..n).rev() {
             let ds = g.s[k + 1] - g.s[k];
             let here = if k == 0 { g.limit[0] } else { g.limit[k].min(g.limit[k - 1]) };
-            out[k] = here.min((out[k + 1] * out[k + 1] + 2.0 * self.b * ds).sqrt());
+            out[k] = here.min(Self::mean_speed_step(out[k + 1], ds, |v| self.decel(g, k, v)));
         }
         out[0] = 0.0;
     }
@@ -129,7 +184,7 @@ impl Driver<'_> {
     pub fn all_out(&self, g: &SectionGrid) -> (Vec<f64>, SectionRun) {
         let mut env = Vec::new();
         self.envelope(g, &mut env);
-        let mut run = SectionRun { v: Vec::new(), drive: Vec::new(), time_s: 0.0, stalled_at: None };
+        let mut run = SectionRun::default();
         self.run(g, DriveParams { p_va: 1.0, b_c: None }, &env, &mut run);
         (env, run)
     }
@@ -140,6 +195,7 @@ impl Driver<'_> {
         out.v.clear();
         out.v.push(0.0);
         out.drive.clear();
+        out.split.clear();
         out.stalled_at = None;
         let s0 = g.s[0];
         let s_c = p.b_c.map(|b| s0 + b * (g.s[n] - s0));
@@ -151,8 +207,7 @@ impl Driver<'_> {
             let ds = g.s[k + 1] - g.s[k];
             let target = p.p_va * g.limit[k];
             let coasting = g.neutral[k] || matches!(s_c, Some(sc) if g.s[k] >= sc);
-            // traction capped at `cap` over `len` metres from `va`: the acceleration is evaluated at
-            // the highest speed of the stretch, so that the effort curve holds everywhere in it
+            // traction capped at `cap` over `len` metres from `va`
             let traction = |va: f64, len: f64, cap: f64| -> (f64, Drive) {
                 let v1 = self.traction_step(g, k, va, len, cap);
                 if v1 >= cap {
@@ -175,7 +230,7 @@ impl Driver<'_> {
                 if va > target {
                     // above the desired speed (after a drop of the limit): no traction until the
                     // train is down to it
-                    let v1 = Self::advance(va, self.coast(g, k, va), len);
+                    let v1 = self.coast_step(g, k, va, len);
                     if v1 > target {
                         (v1, Drive::Coast)
                     } else {
@@ -185,25 +240,43 @@ impl Driver<'_> {
                     traction(va, len, target)
                 }
             };
-            let (mut v1, mut mode) = match s_c {
-                // the coasting point inside this step: drive to it, coast the rest (so the time is
-                // continuous in b_c, not stepped by the grid)
-                Some(sc) if !g.neutral[k] && g.s[k] < sc && sc < g.s[k + 1] => {
-                    let (vm, _) = drive(v0, sc - g.s[k]);
-                    coast(vm, g.s[k + 1] - sc)
+            // the first `len` metres of the step, as the drive's parameters want them
+            let free = |len: f64| -> (f64, Drive) {
+                let end = g.s[k] + len;
+                match s_c {
+                    // the coasting point inside: drive to it, coast the rest (so the time is
+                    // continuous in b_c, not stepped by the grid)
+                    Some(sc) if !g.neutral[k] && g.s[k] < sc && sc < end => {
+                        let (vm, _) = drive(v0, sc - g.s[k]);
+                        coast(vm, end - sc)
+                    }
+                    _ if coasting => coast(v0, len),
+                    _ => drive(v0, len),
                 }
-                _ if coasting => coast(v0, ds),
-                _ => drive(v0, ds),
             };
+            let (mut v1, mut mode) = free(ds);
             // with a reduced desired speed, coasting downhill does not run past it: the brakes hold
             // it (without this a timetable with a large margin could not be kept on descents)
             if p.p_va < 1.0 && mode == Drive::Coast && !g.neutral[k] && v1 > v0 && v1 > target {
                 v1 = target.max(v0);
                 mode = Drive::Brake;
             }
+            let mut split = None;
             if v1 > vb[k + 1] {
                 // the braking envelope holds the train back: brakes, or less traction
                 v1 = vb[k + 1];
+                // braking starts inside the step after traction: the step is split where the
+                // drive meets the braking curve, so that the traction before it is not blended
+                // into the braking (a step from coasting into braking is a light braking, and
+                // stays whole, as the energy-optimal mode's steps do)
+                let curve = |x: f64| Self::mean_speed_step(vb[k + 1], ds - x, |v| self.decel(g, k, v));
+                if v0 < curve(0.0) * (1.0 - 1e-9) && matches!(mode, Drive::Accelerate | Drive::Cruise) {
+                    let x = bisect(0.0, ds, 1e-9 * ds, 80, |x| free(x).0 <= curve(x));
+                    let (vx, before) = free(x);
+                    if x > 0.0 && x < ds && vx > v1 && matches!(before, Drive::Accelerate | Drive::Cruise) {
+                        split = Some(Split { k, s: g.s[k] + x, v: vx, before });
+                    }
+                }
                 mode = if v1 < v0 * (1.0 - 1e-12) || mode == Drive::Coast {
                     Drive::Brake
                 } else if v1 <= v0 * (1.0 + 1e-12) {
@@ -221,10 +294,39 @@ impl Driver<'_> {
             if k + 1 == n {
                 v1 = 0.0;
             }
-            t += 2.0 * ds / (v0 + v1);
+            if let Some(sp) = split {
+                let x = sp.s - g.s[k];
+                t += 2.0 * x / (v0 + sp.v) + 2.0 * (ds - x) / (sp.v + v1);
+                mode = Drive::Brake;
+                out.split.push(sp);
+            } else {
+                t += 2.0 * ds / (v0 + v1);
+            }
             out.v.push(v1);
             out.drive.push(mode);
         }
         out.time_s = t;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Driver;
+
+    #[test]
+    fn a_constant_acceleration_step_is_exact() {
+        let v1 = Driver::mean_speed_step(10.0, 5.0, |_| 0.4);
+        assert_eq!(v1, (100.0f64 + 2.0 * 0.4 * 5.0).sqrt());
+        assert_eq!(Driver::mean_speed_step(1.0, 5.0, |_| -1.0), 0.0);
+    }
+
+    #[test]
+    fn a_steep_acceleration_is_solved_where_the_iteration_does_not_contract() {
+        // a = 10 / v from a standstill over 5 m: v1^2 = 2 * 5 * 10 / (v1 / 2), v1 = 200^(1/3)
+        let v1 = Driver::mean_speed_step(0.0, 5.0, |v| 10.0 / v.max(1e-300));
+        assert!((v1 - 200f64.cbrt()).abs() < 1e-9, "{v1}");
+        // the speed at the end meets the acceleration at the mean speed
+        let a = 10.0 / (0.5 * v1);
+        assert!((v1 * v1 - 2.0 * a * 5.0).abs() < 1e-9);
     }
 }

@@ -9,6 +9,8 @@ use crate::spec::topology::NodeKind;
 use crate::spec::Season;
 
 const J_PER_KWH: f64 = 3.6e6;
+/// A wheel force above the effort curve by less than this fraction of it is rounding, not an excess.
+const FORCE_ROUNDING: f64 = 1e-9;
 /// Smoothing that may take more than this from the real accelerations is named in the warnings, %.
 const SMOOTHING_BIAS_WARNING_PERCENT: f64 = 3.0;
 /// A change of a unit's state of charge above this is named in the warnings.
@@ -139,7 +141,8 @@ impl Ledger {
     /// Books a solved step (before its storage state is committed).
     pub fn book(&mut self, s: &Step, st: &State, ch: &Chain, traj: &Trajectory) {
         let (i, dt) = (s.i, s.dt);
-        if s.f_w > s.f_tmax {
+        // a planned step at full traction meets the curve at its mean speed: rounding aside
+        if s.f_w > s.f_tmax * (1.0 + FORCE_ROUNDING) {
             self.traction_limit_exceeded_steps += 1;
             self.max_excess_n = self.max_excess_n.max(s.f_w - s.f_tmax);
         }

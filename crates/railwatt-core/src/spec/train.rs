@@ -44,6 +44,11 @@ pub struct VehicleSpec {
     /// Electrodynamic brake effort (magnitudes).
     pub brake_effort: EffortSpec,
     pub adhesion: AdhesionSpec,
+    /// Largest total brake force, electrodynamic and friction together, kN (eq. 57): the planner
+    /// brakes at the comfort deceleration or at what this force, the resistance and the gradient
+    /// give, whichever is less. Absent: the brakes do not limit.
+    #[serde(default)]
+    pub max_brake_force_kn: Option<f64>,
     /// Comfort limits, used by the trajectory planner.
     #[serde(default)]
     pub comfort: Option<ComfortSpec>,
@@ -639,6 +644,9 @@ impl VehicleSpec {
         validate_effort(&format!("{p}.brake_effort"), &self.brake_effort, is);
         is.within(&format!("{p}.adhesion.traction_mu"), self.adhesion.traction_mu, 0.0, 1.0);
         is.within(&format!("{p}.adhesion.braking_mu"), self.adhesion.braking_mu, 0.0, 1.0);
+        if let Some(f) = self.max_brake_force_kn {
+            is.positive_upto(&format!("{p}.max_brake_force_kn"), f, 1e5);
+        }
         if let Some(cf) = &self.comfort {
             is.positive_upto(&format!("{p}.comfort.max_acceleration_mps2"), cf.max_acceleration_mps2, 100.0);
             is.positive_upto(&format!("{p}.comfort.max_deceleration_mps2"), cf.max_deceleration_mps2, 100.0);

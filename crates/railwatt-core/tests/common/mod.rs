@@ -187,6 +187,11 @@ pub fn track_csv(text: &str, name: &str) -> railwatt_core::spec::track::TrackSpe
     TrackSpec { name: name.to_string(), source: String::new(), rows }
 }
 
+/// A library track by name.
+pub fn library_track(name: &str) -> railwatt_core::spec::track::TrackSpec {
+    track_csv(&std::fs::read_to_string(library().join(format!("tracks/{name}.csv"))).unwrap(), name)
+}
+
 pub fn regional_140() -> railwatt_core::spec::track::TrackSpec {
-    track_csv(&std::fs::read_to_string(library().join("tracks/regional_140.csv")).unwrap(), "regional_140")
+    library_track("regional_140")
 }

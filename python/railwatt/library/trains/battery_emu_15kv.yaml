@@ -3,8 +3,9 @@ name: battery_emu_15kv
 description: The regional EMU on 15 kV 16.7 Hz with a 110 kWh LTO traction battery at the DC link.
 source: 'vehicle: TTOBench v1.5 CH_Stadler_FLIRT_TPF (BSD-2-Clause), quadratic resistance halved as documented there;
   tunnel factor = TTOBench tunnel coefficient (24 m2) / open-air coefficient; traction mass, wheel diameter, gear
-  ratio, adhesion and every chain component are synthetic, derived in scripts/make_regional_emu.py; battery: Toshiba
-  SCiB 20 Ah cell data as cited in scripts/make_battery_emu.py, OCV shape, resistance and pack size synthetic'
+  ratio, adhesion and every chain component are synthetic, derived in scripts/make_regional_emu.py; full brake force
+  synthetic: 0.150 of the weight (scripts/make_regional_emu.py); battery: Toshiba SCiB 20 Ah cell data as cited
+  in scripts/make_battery_emu.py, OCV shape, resistance and pack size synthetic'
 topology: T01
 vehicle:
   mass_t: 124.5
@@ -18,6 +19,7 @@ vehicle:
   traction_effort: {form: parametric, max_force_kn: 200.0, max_power_kw: 2600.0}
   brake_effort: {form: parametric, max_force_kn: 200.0, max_power_kw: 2600.0}
   adhesion: {traction_mu: 0.35, braking_mu: 0.25}
+  max_brake_force_kn: 179.5
   comfort: {max_acceleration_mps2: 1.1, max_deceleration_mps2: 1.1}
 components:
   gearbox: {kind: gearbox, ratio: 5.6, efficiency: 0.975, source: 'synthetic: typical single-stage axle gear (scripts/make_regional_emu.py)'}

@@ -5,7 +5,8 @@ source: 'vehicles: railtoolkit rolling-stock-data v2022.06 (CC BY 4.0): Bombardi
   mass 1.09, base 2.5 and air 6.0 per mille, tractive effort table sampled every 5 km/h) and Facs124 (25 t + 59
   t load, 19.04 m, 100 km/h, rotating mass 1.03, base 1.4 and air 3.9 per mille), their specific resistances converted
   to Davis coefficients with the 15 km/h head-wind term and 100 km/h reference speed (our reading of the railtoolkit
-  formula); electrodynamic brake 150 kN / 5600 kW, the chain and the consist size synthetic'
+  formula); electrodynamic brake 150 kN / 5600 kW, the chain and the consist size synthetic; full brake force synthetic:
+  0.045 of the weight (scripts/make_regional_emu.py)'
 topology: T01
 vehicle:
   mass_t: 1765.0
@@ -38,6 +39,7 @@ vehicle:
   adhesion:
     traction_mu: 0.36
     braking_mu: 0.2
+  max_brake_force_kn: 778.9
   comfort:
     max_acceleration_mps2: 0.3
     max_deceleration_mps2: 0.4

@@ -4,7 +4,7 @@ description: Eight-car high-speed EMU on 25 kV 50 Hz (T01), 300 km/h.
 source: 'synthetic: a 200 m, 420 t eight-car high-speed EMU of 8 MW and 300 km/h; Davis coefficients of the size
   usual for such trains (A 2.7 kN, B 0.033 kN/(km/h), C 0.00065 kN/(km/h)^2: about 70 kN at 300 km/h), not a specific
   train''s; the 25 kV 50 Hz transformer lighter and more efficient than the 16.7 Hz one (no-load 0.6 %, copper 3.5
-  %)'
+  %); full brake force synthetic: 0.150 of the weight (scripts/make_regional_emu.py)'
 topology: T01
 vehicle:
   mass_t: 420.0
@@ -34,6 +34,7 @@ vehicle:
   adhesion:
     traction_mu: 0.3
     braking_mu: 0.2
+  max_brake_force_kn: 617.8
   comfort:
     max_acceleration_mps2: 0.6
     max_deceleration_mps2: 0.7

@@ -4,7 +4,8 @@ description: Six-car double-deck intercity on 1.5 kV DC (T03), NS VIRM-6 paramet
 source: 'vehicle: TTOBench v1.5 NL_Intercity_VIRM6 (BSD-2-Clause): mass 391 t, rotating mass 6 %, 2157 kW / 213.9
   kN traction, 3616 kW / 142.5 kN regenerative braking, 140 km/h, Davis 5.854 kN, 0.0206 kN/(km/h), 0.001 kN/(km/h)^2,
   max deceleration 0.66 m/s2; auxiliary 27 kW (ms-eetc simulations, shared/data/reference/efficiency_and_losses_found.csv)
-  as the autumn/spring load; length, traction mass, wheel and the chain synthetic'
+  as the autumn/spring load; length, traction mass, wheel and the chain synthetic; full brake force synthetic: 0.150
+  of the weight (scripts/make_regional_emu.py)'
 topology: T03
 vehicle:
   mass_t: 391.0
@@ -34,6 +35,7 @@ vehicle:
   adhesion:
     traction_mu: 0.3
     braking_mu: 0.2
+  max_brake_force_kn: 575.2
   comfort:
     max_acceleration_mps2: 0.8
     max_deceleration_mps2: 0.66

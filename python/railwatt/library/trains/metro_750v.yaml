@@ -4,7 +4,8 @@ description: Six-car metro on 750 V DC (T03), Beijing subway parameter set.
 source: 'vehicle: TTOBench v1.5 CN_Beijing_Subway (BSD-2-Clause): mass 278 t, 3100 kW / 310 kN traction, 4333 kW
   / 260 kN regenerative braking, 80 km/h, resistance r0 3.9476 kN and r2 0.0022294 kN/(km/h)^2 (not affected by
   the doubling noted for other TTOBench trains), no rotating-mass factor given (0.08 assumed, synthetic); length,
-  traction mass, wheel, comfort limits and the chain synthetic'
+  traction mass, wheel, comfort limits and the chain synthetic; full brake force synthetic: 0.150 of the weight
+  (scripts/make_regional_emu.py)'
 topology: T03
 vehicle:
   mass_t: 278.0
@@ -34,6 +35,7 @@ vehicle:
   adhesion:
     traction_mu: 0.25
     braking_mu: 0.2
+  max_brake_force_kn: 408.9
   comfort:
     max_acceleration_mps2: 1.0
     max_deceleration_mps2: 1.0

@@ -3,7 +3,8 @@ name: regional_emu_15kv_etransformer
 description: The regional EMU with a medium-frequency e-transformer in place of transformer and line converter (T02).
 source: 'vehicle: TTOBench v1.5 CH_Stadler_FLIRT_TPF (BSD-2-Clause), quadratic resistance halved as documented there;
   tunnel factor = TTOBench tunnel coefficient (24 m2) / open-air coefficient; traction mass, wheel diameter, gear
-  ratio, adhesion and every chain component are synthetic, derived in scripts/make_regional_emu.py'
+  ratio, adhesion and every chain component are synthetic, derived in scripts/make_regional_emu.py; full brake force
+  synthetic: 0.150 of the weight (scripts/make_regional_emu.py)'
 topology: T02
 vehicle:
   mass_t: 122.0
@@ -33,6 +34,7 @@ vehicle:
   adhesion:
     traction_mu: 0.35
     braking_mu: 0.25
+  max_brake_force_kn: 179.5
   comfort:
     max_acceleration_mps2: 1.1
     max_deceleration_mps2: 1.1

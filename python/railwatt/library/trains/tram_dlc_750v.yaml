@@ -2,7 +2,7 @@
 name: tram_dlc_750v
 description: Five-module low-floor tram on 750 V DC (T03) with a double-layer capacitor at the DC link.
 source: 'synthetic vehicle: a 32 m, 42 t tram of 560 kW and 70 km/h with resistance of the usual size for such vehicles;
-  DLC modules Maxwell BMOD0165 P048 (cited at the component)'
+  DLC modules Maxwell BMOD0165 P048 (cited at the component); full brake force synthetic: 0.150 of the weight (scripts/make_regional_emu.py)'
 topology: T03
 vehicle:
   mass_t: 42.0
@@ -32,6 +32,7 @@ vehicle:
   adhesion:
     traction_mu: 0.2
     braking_mu: 0.2
+  max_brake_force_kn: 61.8
   comfort:
     max_acceleration_mps2: 1.2
     max_deceleration_mps2: 1.2
