@@ -69,6 +69,7 @@ case "${1:-}" in
     cargo bench -p railwatt-core --bench chain --bench planner --bench variant
     "$VENV/bin/python" benchmarks/bench_simulate.py
     "$VENV/bin/python" benchmarks/bench_sweep.py
+    "$VENV/bin/python" benchmarks/bench_long_profile.py
     ;;
   *)
     echo "usage: ./dev.sh demo [run options] | test | lint | bench" >&2

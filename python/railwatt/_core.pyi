@@ -28,9 +28,9 @@ class SimulationError(RuntimeError):
 _Table = tuple[list[str], bytes]
 
 def run_case(
-    case: str, profile: Optional[dict[str, bytes]] = None
+    case: str, profile: Optional[dict[str, bytes]] = None, record: bool = True
 ) -> tuple[Optional[_Table], Optional[str], list[str], bytes, str, str]:
-    """run_case(case_json, profile=None) -> (steps, plan_summary_json, names, data, summary_json, used_json)"""
+    """run_case(case_json, profile=None, record=True) -> (steps, plan_summary_json, names, data, summary_json, used_json)"""
 
 def plan_case(case: str, sample_s: Optional[float] = None) -> tuple[_Table, Optional[_Table], str, list[str]]:
     """plan_case(case_json, sample_s=None) -> (steps, samples, summary_json, warnings)"""

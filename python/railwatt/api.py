@@ -36,7 +36,13 @@ def _build(train: Any, topology: Any, track: Any, profile: Any, options: dict[st
 
 
 def simulate(
-    train: Any = None, profile: Any = None, topology: Any = None, *, overrides: Sets = (), **options: Any
+    train: Any = None,
+    profile: Any = None,
+    topology: Any = None,
+    *,
+    overrides: Sets = (),
+    timeseries: bool = True,
+    **options: Any,
 ) -> SimulationResult:
     """Backward energy simulation of a speed profile through a train's traction chain.
 
@@ -47,9 +53,11 @@ def simulate(
     ``autumn-spring``), ``smoothing`` (``auto``, ``none`` or a window in s), ``partial_switch_off``,
     ``load_distribution``, ``storage`` (``auto``, ``none``, ``battery``, ``dlc``, ``both``),
     ``storage_control`` or its fields (``charge_sustaining``, ``a_split``, ``t_split``,
-    ``priority``, ``charge_target_soc``, ``charge_max_power_kw``), ``auxiliary_connection``."""
+    ``priority``, ``charge_target_soc``, ``charge_max_power_kw``), ``auxiliary_connection``.
+    ``timeseries=False``: the summary only, no time series (for long profiles: a 10 M-step trace
+    then needs a fraction of the memory)."""
     prof = profile if profile is not None else library.DEFAULT_PROFILE
-    return _case.run(_build(train, topology, None, prof, options, overrides)).simulation
+    return _case.run(_build(train, topology, None, prof, options, overrides), timeseries).simulation
 
 
 def plan(
@@ -72,13 +80,19 @@ def plan(
 
 
 def run(
-    train: Any = None, track: Any = None, *, topology: Any = None, overrides: Sets = (), **options: Any
+    train: Any = None,
+    track: Any = None,
+    *,
+    topology: Any = None,
+    overrides: Sets = (),
+    timeseries: bool = True,
+    **options: Any,
 ) -> RunResult:
     """Plans ``track`` and simulates the planned trajectory through the train's traction chain.
     Without arguments: the embedded default train on Regional 140 in coasting mode. ``options``:
-    those of :func:`plan` and :func:`simulate`."""
+    those of :func:`plan` and :func:`simulate`; ``timeseries`` as there."""
     trk = track if track is not None else library.DEFAULT_TRACK
-    return _case.run(_build(train, topology, trk, None, options, overrides))
+    return _case.run(_build(train, topology, trk, None, options, overrides), timeseries)
 
 
 def compare(variants: Sequence[str | Path | Mapping[str, Any]]) -> Comparison:

@@ -160,10 +160,14 @@ def read(refs: Mapping[str, Any], own: Any = None, overrides: Sequence[Override]
     return Case(train_doc, case_topology, own_doc, case_track, case_profile, list(overrides))
 
 
-def run(case: Case) -> RunResult:
-    """Plans the case's track and simulates the plan, or simulates its profile as given."""
+def run(case: Case, timeseries: bool = True) -> RunResult:
+    """Plans the case's track and simulates the plan, or simulates its profile as given.
+    ``timeseries=False`` keeps the summary only (an empty ``timeseries``): what a long profile
+    needs when only its totals are wanted."""
     try:
-        steps, plan_summary, names, data, summary, used = _core.run_case(case.spec_json(), case.profile_bytes())
+        steps, plan_summary, names, data, summary, used = _core.run_case(
+            case.spec_json(), case.profile_bytes(), record=timeseries
+        )
     except (_core.SpecError, _core.SimulationError) as e:
         raise _error(case, e) from None
     sim = SimulationResult(table(names, data), json.loads(summary), _inputs(case, json.loads(used)))

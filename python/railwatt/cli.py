@@ -186,7 +186,9 @@ def _cmd_simulate(a: argparse.Namespace) -> int:
         train=a.train, topology=a.topology, profile=a.profile or library.DEFAULT_PROFILE, overrides=_overrides(a)
     )
     say(f"simulating {case.train.source} on {case.profile.source if case.profile else ''}")
-    res = _case.run(case).simulation
+    # without an output file only the summary is kept: a long profile's time series would be most
+    # of the memory
+    res = _case.run(case, timeseries=bool(a.out)).simulation
     if a.out:
         write_table(res.timeseries, a.out)
         say(f"time series written to {a.out}")
@@ -241,7 +243,7 @@ def _cmd_run(a: argparse.Namespace) -> int:
         else f"simulating {case.profile.source if case.profile else ''}"
     )
     say(f"scenario {scen.source}: {what}")
-    res = _case.run(case)
+    res = _case.run(case, timeseries=bool(a.out))
     plan, sim = res.plan, res.simulation
     say(f"simulated {sim.summary['steps']} steps")
     if a.out:

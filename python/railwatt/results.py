@@ -35,7 +35,8 @@ class SimulationResult:
     """``timeseries``: a row per time step, a column per signal (``time_s``, ``speed_kmh``,
     ``pantograph_kw`` drawn positive and regenerated negative, one ``*_loss_kw`` per block...).
     ``summary``: totals in kWh and indicators (``energy_pantograph_net_kwh``, ``losses_kwh`` per
-    block, ``wh_per_km``, ``warnings``...), as a dict."""
+    block, ``wh_per_km``, ``warnings``...), as a dict. ``timeseries`` is empty when the run was
+    made with ``timeseries=False``."""
 
     timeseries: pd.DataFrame
     summary: dict[str, Any]
@@ -67,7 +68,10 @@ class RunResult:
 
 
 def table(names: list[str], data: bytes, drive_col: str | None = None) -> pd.DataFrame:
-    """A DataFrame over the core's block of columns, without a copy."""
+    """A DataFrame over the core's block of columns, without a copy (empty without columns)."""
+    if not names:
+        empty: pd.DataFrame = pd.DataFrame()
+        return empty
     block = np.frombuffer(data, dtype="<f8").reshape(len(names), -1)
     df: pd.DataFrame = pd.DataFrame(block.T, columns=names, copy=False)
     if drive_col and drive_col in df:

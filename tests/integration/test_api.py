@@ -30,6 +30,16 @@ def test_default_run_returns_dataframe_and_summary(default_result):
     assert abs(r.summary["distance_km"] - 70.0) < 0.05
 
 
+def test_a_run_without_time_series_has_the_same_summary(default_result):
+    # what `railwatt simulate --json` does without --out, so that a long trace fits in memory
+    lean = railwatt.simulate(timeseries=False)
+    assert lean.timeseries.empty
+    assert lean.summary == default_result.summary
+    planned = railwatt.run(timeseries=False)
+    assert planned.simulation.timeseries.empty and planned.plan is not None
+    assert planned.simulation.summary == railwatt.run().simulation.summary
+
+
 def test_summary_totals_match_the_time_series(default_result):
     ts, s = default_result.timeseries, default_result.summary
     dt = ts["duration_s"].to_numpy()

@@ -21,22 +21,23 @@ pub mod vehicle;
 pub use error::{Error, Result, SpecIssue};
 pub use profile::Trajectory;
 pub use results::{Columns, Results, Summary};
-pub use simulate::{simulate, simulate_profile, simulate_recorded, Model};
+pub use simulate::{simulate, simulate_profile, simulate_profile_recorded, simulate_recorded, Model};
 pub use spec::case::{Case, CaseSpec, Override, Task};
 
 /// Runs a case: plans its track and simulates the plan, or simulates the given `profile` when the
 /// case has no track. Returns the plan (when planned) and the results, or every problem found in
 /// any of the case's documents.
 pub fn run_case(case: &CaseSpec, profile: Option<&spec::ProfileSpec>) -> Result<(Option<planner::Plan>, Results)> {
-    run_resolved(&spec::case::resolve(case.docs(), case.task())?, profile)
+    run_resolved(&spec::case::resolve(case.docs(), case.task())?, profile, true)
 }
 
-/// Runs a resolved case (see [`run_case`]).
-pub fn run_resolved(case: &Case, profile: Option<&spec::ProfileSpec>) -> Result<(Option<planner::Plan>, Results)> {
-    run_checked(case, profile).map_err(|e| case.named(e))
+/// Runs a resolved case (see [`run_case`]); with `record == false` the results have the summary
+/// only, no time series (what a long profile needs when only its totals are wanted).
+pub fn run_resolved(case: &Case, profile: Option<&spec::ProfileSpec>, record: bool) -> Result<(Option<planner::Plan>, Results)> {
+    run_checked(case, profile, record).map_err(|e| case.named(e))
 }
 
-fn run_checked(case: &Case, profile: Option<&spec::ProfileSpec>) -> Result<(Option<planner::Plan>, Results)> {
+fn run_checked(case: &Case, profile: Option<&spec::ProfileSpec>, record: bool) -> Result<(Option<planner::Plan>, Results)> {
     let topology = chosen_topology(case)?;
     let (model, line) = (Model::compile(&case.train, topology, &case.options), case.track.as_ref().map(planner::compile_track));
     let model = match (model, line) {
@@ -47,10 +48,10 @@ fn run_checked(case: &Case, profile: Option<&spec::ProfileSpec>) -> Result<(Opti
     let (plan, mut results) = match (&case.track, profile) {
         (Some(track), _) => {
             let plan = plan_specs(&case.train, track, &case.plan_options, Some((topology, &case.options)))?;
-            let results = simulate_profile(&model, &plan.to_profile(), &case.options)?;
+            let results = simulate_profile_recorded(&model, &plan.to_profile(), &case.options, record)?;
             (Some(plan), results)
         }
-        (None, Some(profile)) => (None, simulate_profile(&model, profile, &case.options)?),
+        (None, Some(profile)) => (None, simulate_profile_recorded(&model, profile, &case.options, record)?),
         (None, None) => return Err(Error::spec("case", "", "give a track to plan or a profile to simulate")),
     };
     results.summary.warnings.splice(0..0, case.warnings.iter().cloned());

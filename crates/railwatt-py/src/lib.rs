@@ -105,22 +105,23 @@ fn case_from(text: &str) -> PyResult<CaseSpec> {
     railwatt_core::spec::from_json::<CaseSpec>("case", text).map_err(to_py)
 }
 
-/// run_case(case_json, profile=None) -> (steps or None, plan_summary_json or None, names, data, summary_json, used_json)
+/// run_case(case_json, profile=None, record=True) -> (steps or None, plan_summary_json or None, names, data, summary_json, used_json)
 ///
 /// `case`: a [`CaseSpec`] as JSON. `profile` maps column names (`time_s`, `speed_mps`, optional
 /// `position_m`, `gradient_permille`, `curve_radius_m`, `tunnel`, `neutral_section`, `receptivity_kw`,
 /// `electrified`) to little-endian float64 bytes; it is simulated when the case has no track.
-/// `data` holds every result column one after the other, one float64 per step. `used`: the
-/// documents as used (train, topology, options, plan_options), every override applied.
+/// `data` holds every result column one after the other, one float64 per step (none without
+/// `record`). `used`: the documents as used (train, topology, options, plan_options), every
+/// override applied.
 #[pyfunction]
-#[pyo3(signature = (case, profile=None))]
-fn run_case<'py>(py: Python<'py>, case: &str, profile: Option<&Bound<'py, PyDict>>) -> PyResult<RunOut<'py>> {
+#[pyo3(signature = (case, profile=None, record=true))]
+fn run_case<'py>(py: Python<'py>, case: &str, profile: Option<&Bound<'py, PyDict>>, record: bool) -> PyResult<RunOut<'py>> {
     let case = case_from(case)?;
     let profile = profile.map(profile_from_dict).transpose()?;
     let (case, plan, res) = py
         .allow_threads(|| {
             let case = railwatt_core::spec::case::resolve(case.docs(), case.task())?;
-            railwatt_core::run_resolved(&case, profile.as_ref()).map(|(plan, res)| (case, plan, res))
+            railwatt_core::run_resolved(&case, profile.as_ref(), record).map(|(plan, res)| (case, plan, res))
         })
         .map_err(to_py)?;
     let (steps, plan_summary) = match &plan {

@@ -50,8 +50,13 @@ impl Model {
 
 /// Simulates a profile as given in a spec (checked and smoothed first).
 pub fn simulate_profile(model: &Model, profile: &ProfileSpec, options: &SimulationOptions) -> Result<Results> {
+    simulate_profile_recorded(model, profile, options, true)
+}
+
+/// [`simulate_profile`], with the time series recorded or not ([`simulate_recorded`]).
+pub fn simulate_profile_recorded(model: &Model, profile: &ProfileSpec, options: &SimulationOptions, record: bool) -> Result<Results> {
     let traj = Trajectory::from_spec(profile, options.smoothing)?;
-    simulate(model, &traj)
+    simulate_recorded(model, &traj, record)
 }
 
 /// Simulates a prepared trajectory.
