@@ -316,29 +316,40 @@ def _cmd_compare(a: argparse.Namespace) -> int:
 
 
 def _cmd_library(a: argparse.Namespace) -> int:
-    import shutil
+    from .library import catalogue
 
     if a.action in (None, "list"):
-        for kind in library.KINDS:
-            print(f"{kind}: {', '.join(library.names(kind))}")
+        found = catalogue.entries()
+        if getattr(a, "json", False):
+            print(json.dumps([e.to_dict() for e in found], indent=2))
+            return 0
+        print(f"{'kind':<9} {'name':<31} {'description':<64} source")
+        for e in found:
+            print(f"{e.kind:<9} {e.name:<31} {_clip(e.description, 64):<64} {_clip(e.source, 60)}")
         return 0
-    found = [(k, library.items(k)[a.name]) for k in library.KINDS if a.name in library.items(k)]
-    if not found:
+    entries = catalogue.find(a.name)
+    if not entries:
         raise SpecError([(a.name, "", "no library item of that name (see: railwatt library list)")])
     if a.action == "show":
-        for kind, path in found:
-            print(f"# {kind[:-1] if kind != 'topologies' else 'topology'} {a.name}: {path}")
-            print(path.read_text() if path.suffix != ".xlsx" else f"(an Excel workbook: {path})")
+        for e in entries:
+            print(f"{e.kind} {e.name}: {e.path}")
+            print(f"  {e.description}")
+            if e.source:
+                print(f"  source: {e.source}")
+            for k, v in e.figures.items():
+                if v is not None:
+                    print(f"  {k}: {', '.join(map(str, v)) if isinstance(v, list) else v}")
+            if a.content:
+                print(e.path.read_text(encoding="utf-8") if e.path.suffix != ".xlsx" else "(an Excel workbook)")
         return 0
-    dest = Path(a.dir)
-    dest.mkdir(parents=True, exist_ok=True)
-    for kind, path in found:
-        target = dest / path.name
-        if target.exists() and not a.force:
-            raise SpecError([(str(target), "", "exists already (use --force to overwrite)")])
-        shutil.copyfile(path, target)
-        print(f"exported {kind[:-1] if kind != 'topologies' else 'topology'} {a.name} to {target}")
+    for e in entries:
+        target = catalogue.export(e, Path(a.dir), a.force)
+        print(f"exported {e.kind} {a.name} to {target}: yours to edit")
     return 0
+
+
+def _clip(text: str, width: int) -> str:
+    return text if len(text) <= width else text[: width - 3] + "..."
 
 
 def _cmd_sweep(a: argparse.Namespace) -> int:
@@ -463,10 +474,12 @@ def build_parser() -> argparse.ArgumentParser:
     cp.set_defaults(func=_cmd_compare)
     lib = sub.add_parser("library", help="the embedded library (and installed ones): list, show, export")
     lsub = lib.add_subparsers(dest="action")
-    lsub.add_parser("list", help="list the trains, topologies, tracks, profiles and scenarios")
-    sh = lsub.add_parser("show", help="print a library item")
+    ls = lsub.add_parser("list", help="the trains, topologies, tracks, profiles and scenarios, described")
+    ls.add_argument("--json", action="store_true", help="as one JSON list (kind, name, description, source...)")
+    sh = lsub.add_parser("show", help="a library item's description, source and key figures")
     sh.add_argument("name")
-    ex = lsub.add_parser("export", help="copy a library item into a folder, to edit it")
+    sh.add_argument("--content", action="store_true", help="print the file too")
+    ex = lsub.add_parser("export", help="copy a library item into a folder, as a file of your own to edit")
     ex.add_argument("name")
     ex.add_argument("dir")
     ex.add_argument("--force", action="store_true", help="overwrite an existing file")

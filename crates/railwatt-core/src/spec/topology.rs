@@ -10,6 +10,9 @@ pub struct TopologySpec {
     pub name: String,
     #[serde(default)]
     pub description: String,
+    /// Where the structure comes from.
+    #[serde(default)]
+    pub source: String,
     pub blocks: Vec<BlockSpec>,
 }
 

@@ -3,6 +3,7 @@ description: >
   Electric traction chain for an AC supply (report Fig. 4): wheel, gearbox, motor, motor inverter,
   DC link with auxiliaries, on-board battery supply and rheostat, absorption circuit, line converter,
   transformer, pantograph. Auxiliaries at the DC link.
+source: the OPEUS methodology report, topology T01 (Fig. 4) and its block definitions (Table 1)
 blocks:
   - {id: gearbox, kind: gearbox, feeds: motor}
   - {id: motor, kind: motor, feeds: motor_inverter}

@@ -2,6 +2,7 @@ name: T02
 description: >
   Electric traction chain for an AC supply with an e-transformer (report Fig. 5): the e-transformer
   replaces transformer and line converter. Auxiliaries at the DC link.
+source: the OPEUS methodology report, topology T02 (Fig. 5) and its block definitions (Table 1)
 blocks:
   - {id: gearbox, kind: gearbox, feeds: motor}
   - {id: motor, kind: motor, feeds: motor_inverter}

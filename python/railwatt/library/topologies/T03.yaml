@@ -2,6 +2,7 @@ name: T03
 description: >
   Electric traction chain for a DC supply (report Fig. 6): the line inductor connects the DC link to
   the pantograph; no absorption circuit. Auxiliaries at the DC link.
+source: the OPEUS methodology report, topology T03 (Fig. 6) and its block definitions (Table 1)
 blocks:
   - {id: gearbox, kind: gearbox, feeds: motor}
   - {id: motor, kind: motor, feeds: motor_inverter}
