@@ -71,8 +71,35 @@ case "${1:-}" in
     "$VENV/bin/python" benchmarks/bench_sweep.py
     "$VENV/bin/python" benchmarks/bench_long_profile.py
     ;;
+  wheel)
+    # the abi3 wheel, installed into a fresh environment with no Rust on PATH: the core install
+    # (no extras) runs the default scenario and writes its files; its size is printed
+    setup release
+    rm -rf dist
+    "$VENV/bin/maturin" build --release --quiet --out dist
+    WHEEL=$(ls dist/railwatt-*.whl)
+    W=$(mktemp -d)
+    "$PY" -m venv "$W/venv"
+    "$W/venv/bin/python" -m pip install --quiet --upgrade pip
+    "$W/venv/bin/python" -m pip install --quiet "$WHEEL"
+    echo "dev.sh: core install from $WHEEL: $(du -sm "$W"/venv/lib/python*/site-packages | cut -f1) MB of site-packages" >&2
+    du -sm "$W"/venv/lib/python*/site-packages/* | sort -rn | head -6 >&2
+    (
+      cd "$W"
+      env -u CARGO_HOME -u RUSTUP_HOME PATH="$W/venv/bin:/usr/bin:/bin" sh -c '
+        set -e
+        if command -v cargo >/dev/null; then echo "dev.sh: cargo is on PATH" >&2; exit 1; fi
+        railwatt run --out out > run.txt
+        test -s out/results.xlsx && test -s out/summary.json && test -s out/timeseries.csv
+        python -c "import railwatt, json; s = railwatt.run().simulation.summary; assert s[\"energy_balance_residual\"] < 1e-9; print(\"wheel smoke test: %.2f kWh net\" % s[\"energy_pantograph_net_kwh\"])"
+        railwatt run --out html --format html 2> err.txt && exit 1
+        grep -q "railwatt\[report\]" err.txt
+      '
+    )
+    rm -rf "$W"
+    ;;
   *)
-    echo "usage: ./dev.sh demo [run options] | test | lint | bench" >&2
+    echo "usage: ./dev.sh demo [run options] | test | lint | bench | wheel" >&2
     exit 2
     ;;
 esac

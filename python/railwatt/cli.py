@@ -12,7 +12,8 @@ from typing import Any, Callable
 from . import case as _case
 from . import library, options
 from .errors import SimulationError, SpecError
-from .io.output import write_table
+from .extras import MissingExtra
+from .io.output import check_table_path, write_table
 
 
 def _summary_text(s: dict[str, Any], sources: dict[str, str]) -> str:
@@ -185,6 +186,8 @@ def _cmd_simulate(a: argparse.Namespace) -> int:
     case = _case.build(
         train=a.train, topology=a.topology, profile=a.profile or library.DEFAULT_PROFILE, overrides=_overrides(a)
     )
+    if a.out:
+        check_table_path(a.out)
     say(f"simulating {case.train.source} on {case.profile.source if case.profile else ''}")
     # without an output file only the summary is kept: a long profile's time series would be most
     # of the memory
@@ -219,6 +222,8 @@ def _plan_text(s: dict[str, Any]) -> str:
 def _cmd_plan(a: argparse.Namespace) -> int:
     say = _progress(a.json)
     case = _case.build(train=a.train, topology=a.topology, track=a.track, overrides=_overrides(a))
+    if a.out:
+        check_table_path(a.out)
     say(f"planning {case.track.source if case.track else ''}")
     res = _case.plan(case, sample_s=1.0 if a.out else None)
     if a.out and res.samples is not None:
@@ -231,7 +236,9 @@ def _cmd_plan(a: argparse.Namespace) -> int:
 
 
 def _cmd_run(a: argparse.Namespace) -> int:
+    from .extras import available, check_formats
     from .report import write_outputs
+    from .report.writer import DEFAULT_FORMATS
     from .scenario import load_scenario
 
     say = _progress(a.json)
@@ -242,16 +249,22 @@ def _cmd_run(a: argparse.Namespace) -> int:
         if case.track
         else f"simulating {case.profile.source if case.profile else ''}"
     )
+    asked = [f.strip() for f in a.format.split(",")] if a.format else scen.output["formats"]
+    formats = list(asked or DEFAULT_FORMATS)
+    if a.out:
+        # before the run: the formats asked for must be installed; of the defaults, those that are
+        # not are left out, and said so
+        if asked:
+            check_formats(formats)
+        else:
+            formats, missing = available(formats)
+            for line in missing:
+                print(f"railwatt: note: {line}", file=sys.stderr)
     say(f"scenario {scen.source}: {what}")
     res = _case.run(case, timeseries=bool(a.out))
     plan, sim = res.plan, res.simulation
     say(f"simulated {sim.summary['steps']} steps")
     if a.out:
-        formats = (
-            [f.strip() for f in a.format.split(",")]
-            if a.format
-            else (scen.output["formats"] or ["xlsx", "html", "csv", "json"])
-        )
         files = write_outputs(a.out, formats, sim, plan, scen, progress=say)
         say(f"wrote {len(files)} files to {a.out}")
     if a.json:
@@ -516,6 +529,9 @@ def main(argv: list[str] | None = None) -> int:
     except SimulationError as e:
         print(f"railwatt: simulation failed: {e}", file=sys.stderr)
         return 3
+    except MissingExtra as e:
+        print(f"railwatt: error: {e}", file=sys.stderr)
+        return 2
     except KeyboardInterrupt:
         print("railwatt: interrupted", file=sys.stderr)
         return 130

@@ -194,6 +194,9 @@ def check_formats(formats: Sequence[str]) -> None:
     unknown = [f for f in formats if f not in FORMATS]
     if unknown:
         raise SpecError([("--format", unknown[0], f"unknown format for compare (use {', '.join(FORMATS)})")])
+    from .extras import check_formats as check_extras
+
+    check_extras(formats)
 
 
 def _terms(*maps: Mapping[str, float]) -> list[str]:
@@ -216,7 +219,9 @@ def _keys(*maps: Mapping[str, Any]) -> list[str]:
 def _html(c: Comparison) -> str:
     import html
 
-    import plotly.graph_objects as go
+    from .extras import require
+
+    go = require("plotly.graph_objects", "the HTML comparison")
 
     def table(df: pd.DataFrame) -> str:
         return df.to_html(index=False, float_format=lambda x: f"{x:.3f}", border=0, na_rep="")

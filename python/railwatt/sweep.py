@@ -451,7 +451,12 @@ def run_sweep(
     fingerprint of the sweep and its base documents: ``resume`` refuses parts written for another."""
     import pandas as pd
 
+    from .extras import matplotlib_pyplot, require
+
     doc, src = load_sweep(sweep, force=force)
+    # before any variant: the parts are Parquet files, and the results are plotted
+    require("pyarrow", "a sweep's results (Parquet parts)", extra="sweep")
+    matplotlib_pyplot("the sweep's plots")
     out = Path(out_dir)
     parts = out / "parts"
     if parts.exists() and any(parts.glob("part-*.parquet")) and not resume:
@@ -510,7 +515,10 @@ def run_sweep(
                 if pending:
                     pending[2].cancel()
     else:
-        from distributed import Client, LocalCluster, as_completed
+        from .extras import require
+
+        dist = require("distributed", "a sweep on Dask (or run it in this process: --in-process)")
+        Client, LocalCluster, as_completed = dist.Client, dist.LocalCluster, dist.as_completed
 
         cluster = None
         if scheduler:
@@ -551,11 +559,11 @@ def plot_sweep(
     indicators: Sequence[str] = ("energy_pantograph_net_kwh", "wh_per_km"),
 ) -> list[Path]:
     """One PNG per numeric axis: the indicators against it (other axes as separate points)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
     import pandas as pd
+
+    from .extras import matplotlib_pyplot
+
+    plt = matplotlib_pyplot("the sweep's plots")
 
     files: list[Path] = []
     indicators = [i for i in indicators if i in table][:2]

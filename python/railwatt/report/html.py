@@ -24,8 +24,9 @@ def _limit_trace(track: dict[str, Any] | None) -> tuple[list[float], list[float]
 
 
 def figures(result: SimulationResult, plan: PlanResult | None = None) -> list[tuple[str, Any]]:
-    import plotly.graph_objects as go
+    from ..extras import require
 
+    go = require("plotly.graph_objects", "the HTML report")
     ts = result.timeseries
     s = result.summary
     figs = []

@@ -10,11 +10,9 @@ if TYPE_CHECKING:
 
 def write_pngs(result: SimulationResult, plan: PlanResult | None = None) -> list[tuple[str, Callable[[str], None]]]:
     """(file name, writer) pairs; each writer draws to the path it is given."""
-    import matplotlib
+    from ..extras import matplotlib_pyplot
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = matplotlib_pyplot("PNG plots")
     ts = result.timeseries
 
     def speed(path: str) -> None:

@@ -13,6 +13,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Callable
 
 from ..errors import SpecError, did_you_mean
+from ..extras import check_formats
 from ..io.atomic import atomic
 
 if TYPE_CHECKING:
@@ -20,6 +21,8 @@ if TYPE_CHECKING:
     from ..scenario import Scenario
 
 FORMATS = ("xlsx", "html", "csv", "parquet", "json", "png")
+#: what `railwatt run --out` writes when neither the command nor the scenario says
+DEFAULT_FORMATS = ("xlsx", "html", "csv", "json")
 
 
 def write_outputs(
@@ -43,6 +46,7 @@ def write_outputs(
     unknown = [f for f in formats if f not in FORMATS]
     if unknown:
         raise SpecError([("--format", unknown[0], f"unknown format (use {', '.join(FORMATS)})")])
+    check_formats(formats)
     for left in out.glob(".railwatt-run.partial-*") if out.is_dir() else ():
         shutil.rmtree(left, ignore_errors=True)
     # the files are made in the staging folder, then moved into the final one

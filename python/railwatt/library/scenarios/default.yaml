@@ -13,4 +13,4 @@ output_specification:
   # signals of the Standard_Output sheet; every other signal goes to Additional_Outputs
   standard_output: [time_s, position_m, speed_kmh, acceleration_mps2, force_wheel_kn, power_wheel_kw,
                     pantograph_kw, auxiliary_kw, rheostat_kw, force_friction_kn, adhesion_utilisation]
-  formats: [xlsx, html, csv, json]
+  # formats: [xlsx, html, csv, json] are the defaults (html only where railwatt[report] is installed)
