@@ -375,6 +375,10 @@ def _cmd_sweep(a: argparse.Namespace) -> int:
 
     doc, src = load_sweep(a.sweep, force=a.force)
     names, combos = expand(doc, src)
+    # the command plots its results: what that needs is checked before any variant
+    from .extras import matplotlib_pyplot
+
+    matplotlib_pyplot("the sweep's plots", extra="sweep")
     out = a.out or f"{Path(a.sweep).stem}_results"
     print(f"sweep {src}: {len(combos)} variants over {', '.join(names)} -> {out}", file=sys.stderr)
     table = run_sweep(

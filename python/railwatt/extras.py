@@ -58,8 +58,8 @@ def available(formats: Sequence[str]) -> tuple[list[str], list[str]]:
     return kept, missing
 
 
-def matplotlib_pyplot(purpose: str) -> ModuleType:
+def matplotlib_pyplot(purpose: str, extra: str | None = None) -> ModuleType:
     """matplotlib's pyplot on the file-only Agg backend (no display needed)."""
-    mpl = require("matplotlib", purpose)
+    mpl = require("matplotlib", purpose, extra)
     mpl.use("Agg")
-    return require("matplotlib.pyplot", purpose)
+    return require("matplotlib.pyplot", purpose, extra)

@@ -451,12 +451,11 @@ def run_sweep(
     fingerprint of the sweep and its base documents: ``resume`` refuses parts written for another."""
     import pandas as pd
 
-    from .extras import matplotlib_pyplot, require
+    from .extras import require
 
     doc, src = load_sweep(sweep, force=force)
-    # before any variant: the parts are Parquet files, and the results are plotted
+    # before any variant: the parts are Parquet files
     require("pyarrow", "a sweep's results (Parquet parts)", extra="sweep")
-    matplotlib_pyplot("the sweep's plots")
     out = Path(out_dir)
     parts = out / "parts"
     if parts.exists() and any(parts.glob("part-*.parquet")) and not resume:
@@ -563,7 +562,7 @@ def plot_sweep(
 
     from .extras import matplotlib_pyplot
 
-    plt = matplotlib_pyplot("the sweep's plots")
+    plt = matplotlib_pyplot("the sweep's plots", extra="sweep")
 
     files: list[Path] = []
     indicators = [i for i in indicators if i in table][:2]
