@@ -1,0 +1,52 @@
+"""The examples in `examples/` run as their headers and the README say, so that none of them can rot."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+
+
+def cli(*args: str, cwd: Path) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "railwatt", *args], capture_output=True, text=True, timeout=300, cwd=cwd)
+
+
+@pytest.mark.parametrize("name,kind", [("my_train.yaml", "train"), ("my_line.csv", "track"), ("study.yaml", None)])
+def test_every_example_file_is_valid(name, kind):
+    if kind is None:
+        from railwatt.sweep import expand, load_sweep
+
+        doc, src = load_sweep(EXAMPLES / name)
+        names, combos = expand(doc, src)
+        assert len(combos) == 3 * 2 * 2 and len(names) == 3
+        return
+    r = cli("validate", str(EXAMPLES / name), cwd=EXAMPLES)
+    assert r.returncode == 0 and f"a valid {kind}" in r.stdout, r.stdout + r.stderr
+
+
+def test_the_own_train_runs_on_the_own_line_and_the_measured_trace(tmp_path):
+    r = cli("run", "--train", "my_train.yaml", "--track", "my_line.csv", "--json", cwd=EXAMPLES)
+    assert r.returncode == 0, r.stderr
+    s = json.loads(r.stdout)
+    assert s["energy_balance_residual"] <= 1e-9 and abs(s["distance_km"] - 12.4) < 1e-6
+    assert [x["mode"] for x in s["plan"]["sections"]] == ["coasting"] * 3
+    out = tmp_path / "timeseries.csv"
+    r = cli("simulate", "--train", "my_train.yaml", "--profile", "measured.csv", "--out", str(out), "--json", cwd=EXAMPLES)
+    assert r.returncode == 0, r.stderr
+    m = json.loads(r.stdout)
+    # the trace is the plan at 1 s without the track's gradients: the same distance, rounding aside
+    assert abs(m["distance_km"] - 12.4) < 0.01 and m["smoothing"]["applied"] and out.stat().st_size > 0
+
+
+def test_the_study_runs_in_process(tmp_path):
+    r = cli("sweep", str(EXAMPLES / "study.yaml"), "--in-process", "--out", str(tmp_path / "study"), cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    import pandas as pd
+
+    table = pd.read_csv(tmp_path / "study" / "results.csv")
+    assert len(table) == 12 and table["energy_pantograph_net_kwh"].notna().all()
