@@ -13,7 +13,9 @@ EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
 
 def cli(*args: str, cwd: Path) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([sys.executable, "-m", "railwatt", *args], capture_output=True, text=True, timeout=300, cwd=cwd)
+    return subprocess.run(
+        [sys.executable, "-m", "railwatt", *args], capture_output=True, text=True, timeout=300, cwd=cwd
+    )
 
 
 @pytest.mark.parametrize("name,kind", [("my_train.yaml", "train"), ("my_line.csv", "track"), ("study.yaml", None)])
@@ -36,7 +38,9 @@ def test_the_own_train_runs_on_the_own_line_and_the_measured_trace(tmp_path):
     assert s["energy_balance_residual"] <= 1e-9 and abs(s["distance_km"] - 12.4) < 1e-6
     assert [x["mode"] for x in s["plan"]["sections"]] == ["coasting"] * 3
     out = tmp_path / "timeseries.csv"
-    r = cli("simulate", "--train", "my_train.yaml", "--profile", "measured.csv", "--out", str(out), "--json", cwd=EXAMPLES)
+    r = cli(
+        "simulate", "--train", "my_train.yaml", "--profile", "measured.csv", "--out", str(out), "--json", cwd=EXAMPLES
+    )
     assert r.returncode == 0, r.stderr
     m = json.loads(r.stdout)
     # the trace is the plan at 1 s without the track's gradients: the same distance, rounding aside
