@@ -90,9 +90,10 @@ def export(entry: Entry, folder: Path, force: bool = False) -> Path:
     lines = entry.path.read_text(encoding="utf-8").splitlines(keepends=True)
     if lines and _GENERATED.match(lines[0]):
         lines = lines[1:]
+    use = f"railwatt run {target.name}" if entry.kind == "scenario" else f"--{entry.kind} {target.name}"
     header = (
         f"# Exported from the railwatt {__version__} library ({entry.kind} {entry.name}). This copy is yours to\n"
-        f"# edit; run it with --{entry.kind} {target.name}. Where its values come from: "
+        f"# edit; use it with {use}. Where its values come from: "
         + ("its `source` field.\n" if entry.kind == "train" else f"{entry.source or 'the railwatt library'}.\n")
     )
     target.write_text(header + "".join(lines), encoding="utf-8")
