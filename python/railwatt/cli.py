@@ -12,7 +12,7 @@ from typing import Any, Callable
 from . import case as _case
 from . import library, options
 from .errors import SimulationError, SpecError
-from .extras import MissingExtra
+from .extras import MissingExtra, matplotlib_pyplot
 from .io.output import check_table_path, write_table
 
 
@@ -376,8 +376,6 @@ def _cmd_sweep(a: argparse.Namespace) -> int:
     doc, src = load_sweep(a.sweep, force=a.force)
     names, combos = expand(doc, src)
     # the command plots its results: what that needs is checked before any variant
-    from .extras import matplotlib_pyplot
-
     matplotlib_pyplot("the sweep's plots", extra="sweep")
     out = a.out or f"{Path(a.sweep).stem}_results"
     print(f"sweep {src}: {len(combos)} variants over {', '.join(names)} -> {out}", file=sys.stderr)

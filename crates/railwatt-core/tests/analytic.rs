@@ -3,7 +3,7 @@
 mod common;
 
 use common::*;
-use railwatt_core::spec::{ProfileSpec, ReceptivityAt, SimulationOptions};
+use railwatt_core::spec::{ProfileSpec, ReceptivityAt, SimulationOptions, TopologySpec, TrainSpec};
 use railwatt_core::vehicle::G;
 
 const KMH: f64 = 1.0 / 3.6;
@@ -101,12 +101,17 @@ fn constant_deceleration_braking_is_electrodynamic_within_the_curve() {
     assert!((r.summary.energy_pantograph_regenerated_kwh - want).abs() < 1e-9 * want);
 }
 
-#[test]
-fn receptivity_caps_feedback_and_the_rheostat_takes_the_rest() {
+/// The constant-efficiency chain on a catenary that takes back at most 300 kW, and a trapezoid
+/// trip to 30 m/s that regenerates more than that.
+fn receptive_300_kw() -> (TrainSpec, TopologySpec, ProfileSpec) {
     let (t, g) = constant_chain_json(0.97, 0.93, 0.98, 0.99, 0.0);
     let t = t.replace(r#""supply": "dc_3000v""#, r#""supply": "dc_3000v", "receptivity_kw": 300.0"#);
-    let (train, topo) = (parse_train(&t), parse_topology(&g));
-    let prof = trapezoid(30.0, 0.8, 5.0, 0.9);
+    (parse_train(&t), parse_topology(&g), trapezoid(30.0, 0.8, 5.0, 0.9))
+}
+
+#[test]
+fn receptivity_caps_feedback_and_the_rheostat_takes_the_rest() {
+    let (train, topo, prof) = receptive_300_kw();
     let r = run(&train, &topo, &prof, &SimulationOptions::default());
     assert_balanced(&r);
     let pant = r.columns.get("pantograph_kw").unwrap();
@@ -216,10 +221,7 @@ fn motor_map_is_interpolated_in_load_and_speed() {
 
 #[test]
 fn receptivity_at_the_dc_link_caps_its_output_and_the_pantograph_gets_that_less_the_line_losses() {
-    let (t, g) = constant_chain_json(0.97, 0.93, 0.98, 0.99, 0.0);
-    let t = t.replace(r#""supply": "dc_3000v""#, r#""supply": "dc_3000v", "receptivity_kw": 300.0"#);
-    let (train, topo) = (parse_train(&t), parse_topology(&g));
-    let prof = trapezoid(30.0, 0.8, 5.0, 0.9);
+    let (train, topo, prof) = receptive_300_kw();
     let at = |receptivity_at| run(&train, &topo, &prof, &SimulationOptions { receptivity_at, ..Default::default() });
     let (pant, dc) = (at(ReceptivityAt::Pantograph), at(ReceptivityAt::DcLink));
     assert_balanced(&dc);

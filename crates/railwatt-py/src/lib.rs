@@ -5,7 +5,7 @@ use pyo3::create_exception;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
-use railwatt_core::planner::{Plan, Step};
+use railwatt_core::planner::{Plan, TRACK_COLUMNS};
 use railwatt_core::spec::ProfileSpec;
 use railwatt_core::{CaseSpec, Error, Override};
 
@@ -63,16 +63,6 @@ fn results_to_py(py: Python<'_>, res: railwatt_core::Results) -> PyResult<(Vec<S
     Ok((names, data, summary))
 }
 
-/// The track attributes a planned step carries, as profile columns (what `simulate` reads back).
-const TRACK_COLUMNS: [&str; 6] = ["gradient_permille", "curve_radius_m", "tunnel", "neutral_section", "electrified", "receptivity_kw"];
-
-/// A step's values of [`TRACK_COLUMNS`] (a straight track as the profiles' straight radius).
-fn track_values(st: &Step) -> [f64; 6] {
-    let radius = if st.radius.is_finite() { st.radius } else { railwatt_core::profile::STRAIGHT_M };
-    let flag = |b: bool| if b { 1.0 } else { 0.0 };
-    [st.gradient_permille, radius, flag(st.tunnel), flag(st.neutral), flag(st.electrified), st.receptivity_w * 1e-3]
-}
-
 /// The planned steps as columns; `drive` is the code of railwatt_core::planner::section::Drive.
 fn plan_steps<'py>(py: Python<'py>, plan: &Plan) -> PyResult<Table<'py>> {
     let names = ["time_s", "duration_s", "position_m", "distance_m", "speed_start_mps", "speed_end_mps", "acceleration_mps2", "drive"];
@@ -80,7 +70,7 @@ fn plan_steps<'py>(py: Python<'py>, plan: &Plan) -> PyResult<Table<'py>> {
     let mut cols = vec![Vec::with_capacity(plan.steps.len()); names.len()];
     for s in &plan.steps {
         let row = [s.t, s.dt, s.s, s.ds, s.v0, s.v1, s.acceleration(), s.drive as u8 as f64];
-        for (c, v) in cols.iter_mut().zip(row.into_iter().chain(track_values(s))) {
+        for (c, v) in cols.iter_mut().zip(row.into_iter().chain(s.track_values())) {
             c.push(v);
         }
     }
@@ -94,7 +84,7 @@ fn plan_samples<'py>(py: Python<'py>, plan: &Plan, dt: f64) -> PyResult<Table<'p
         ["time_s", "position_m", "speed_mps", "acceleration_mps2", "drive"].iter().chain(TRACK_COLUMNS.iter()).map(|s| s.to_string()).collect();
     let mut cols = vec![Vec::with_capacity(samples.len()); names.len()];
     for x in samples {
-        for (c, v) in cols.iter_mut().zip([x.t, x.s, x.v, x.a, x.step.drive as u8 as f64].into_iter().chain(track_values(&x.step))) {
+        for (c, v) in cols.iter_mut().zip([x.t, x.s, x.v, x.a, x.step.drive as u8 as f64].into_iter().chain(x.step.track_values())) {
             c.push(v);
         }
     }

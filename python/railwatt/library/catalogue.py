@@ -17,6 +17,7 @@ import numpy as np
 import yaml
 
 from .. import __version__
+from ..errors import SpecError
 from . import KINDS, items
 
 #: the singular of each kind, as a person says it
@@ -80,8 +81,6 @@ def export(entry: Entry, folder: Path, force: bool = False) -> Path:
     the user's to edit (the generator's line, for maintainers, is dropped)."""
     target = folder / entry.path.name
     if target.exists() and not force:
-        from ..errors import SpecError
-
         raise SpecError([(str(target), "", "exists already (use --force to overwrite)")])
     folder.mkdir(parents=True, exist_ok=True)
     if entry.path.suffix == ".xlsx":

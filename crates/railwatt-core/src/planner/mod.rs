@@ -36,9 +36,27 @@ pub struct Step {
     pub receptivity_w: f64,
 }
 
+/// The track attributes a planned step carries, as the profile columns the simulation reads back.
+pub const TRACK_COLUMNS: [&str; 6] = ["gradient_permille", "curve_radius_m", "tunnel", "neutral_section", "electrified", "receptivity_kw"];
+
 impl Step {
     pub fn acceleration(&self) -> f64 {
         (self.v1 - self.v0) / self.dt
+    }
+
+    /// The curve radius as a profile gives it (a straight track as the profiles' straight radius).
+    pub fn profile_radius(&self) -> f64 {
+        if self.radius.is_finite() {
+            self.radius
+        } else {
+            crate::profile::STRAIGHT_M
+        }
+    }
+
+    /// The step's values of [`TRACK_COLUMNS`] (flags as 1/0).
+    pub fn track_values(&self) -> [f64; 6] {
+        let flag = |b: bool| if b { 1.0 } else { 0.0 };
+        [self.gradient_permille, self.profile_radius(), flag(self.tunnel), flag(self.neutral), flag(self.electrified), self.receptivity_w * 1e-3]
     }
 }
 
@@ -437,7 +455,7 @@ impl Plan {
         let push = |p: &mut ProfileSpec, t: f64, v: f64, st: &Step, s: f64| {
             p.time_s.push(t);
             p.speed_mps.push(v);
-            let radius = if st.radius.is_finite() { st.radius } else { crate::profile::STRAIGHT_M };
+            let radius = st.profile_radius();
             for (col, x) in [
                 (&mut p.position_m, s),
                 (&mut p.gradient_permille, st.gradient_permille),
