@@ -41,6 +41,9 @@ def validate_case(case: str, profile: Optional[dict[str, bytes]] = None) -> list
 def validate(kind: str, json: str, train: Optional[str] = None) -> list[tuple[str, str, str]]:
     """validate(kind, json, train_json=None) -> [(document, path, message)]"""
 
+def load_flow(network: str, injections: list[tuple[str, float, float]]) -> str:
+    """load_flow(network_json, [(track, position_km, power_kw)]) -> JSON text of the snapshot"""
+
 def option_schemas() -> str:
     """The JSON schemas of the simulation options (``options``) and of the planner options (``plan_options``)."""
 

@@ -397,6 +397,38 @@ def _cmd_sweep(a: argparse.Namespace) -> int:
     return 0 if errors == 0 else 1
 
 
+def _cmd_network_load_flow(a: argparse.Namespace) -> int:
+    from . import network
+
+    if not a.inject:
+        raise SpecError([("--inject", "", "give at least one injection, TRACK:KM:KW (kW > 0 drawn, < 0 fed back)")])
+    injections = [network.parse_injection(t) for t in a.inject]
+    try:
+        snap = network.load_flow(a.network, injections)
+    except SimulationError as e:
+        if a.json:
+            print(json.dumps({"converged": False, "error": str(e)}, indent=2))
+        raise
+    if a.json:
+        print(json.dumps(snap, indent=2))
+        return 0
+    print(f"railwatt load flow of {snap['network'] or a.network or 'the network'}")
+    print(f"  {'track':<10} {'km':>8} {'asked kW':>10} {'taken kW':>10} {'voltage V':>10} {'current A':>10}  state")
+    for i in snap["injections"]:
+        print(
+            f"  {i['track']:<10} {i['position_km']:8.3f} {i['power_kw']:10.1f} {i['accepted_kw']:10.1f}"
+            f" {i['voltage_v']:10.1f} {i['current_a']:10.1f}  {i['state']}"
+        )
+    print(f"  {'substation':<22} {'voltage V':>10} {'current A':>10} {'power kW':>10}")
+    for sub in snap["substations"]:
+        off = "" if sub["in_service"] else "  (out of service)"
+        print(f"  {sub['name']:<22} {sub['voltage_v']:10.1f} {sub['current_a']:10.1f} {sub['power_kw']:10.1f}{off}")
+    print(
+        f"  losses: {snap['losses_kw']:.1f} kW in the lines, {snap['substation_losses_kw']:.1f} kW in the substations"
+    )
+    return 0
+
+
 def _cmd_validate(a: argparse.Namespace) -> int:
     from .validation import validate_path
 
@@ -511,6 +543,19 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--chunk", type=int, help="variants per task (default 32)")
     sw.add_argument("--force", action="store_true", help=f"run more than {MAX_VARIANTS:,} variants")
     sw.set_defaults(func=_cmd_sweep)
+    nw = sub.add_parser("network", help="many trains on one DC supply: load flow of a network")
+    nsub = nw.add_subparsers(dest="action", required=True)
+    lf = nsub.add_parser("load-flow", help="one snapshot of a network with constant-power injections")
+    lf.add_argument("network", nargs="?", help="network file or library name (default: the embedded metro network)")
+    lf.add_argument(
+        "--inject",
+        action="append",
+        default=[],
+        metavar="TRACK:KM:KW",
+        help="a constant power at a point of a track, kW > 0 drawn, < 0 fed back (repeatable)",
+    )
+    lf.add_argument("--json", action="store_true", help="print the snapshot as one JSON object")
+    lf.set_defaults(func=_cmd_network_load_flow)
     va = sub.add_parser("validate", help="check a train, topology, track, profile or scenario and list every problem")
     va.add_argument("path")
     va.set_defaults(func=_cmd_validate)

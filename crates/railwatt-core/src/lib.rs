@@ -9,6 +9,7 @@ pub mod component;
 pub mod control;
 pub mod error;
 pub mod map;
+pub mod network;
 pub mod numeric;
 pub mod planner;
 pub mod profile;

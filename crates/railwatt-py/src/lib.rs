@@ -276,6 +276,14 @@ fn batch<'py>(
     Ok((errors, values, durations))
 }
 
+/// load_flow(network_json, [(track, position_km, power_kw)]) -> JSON text of the snapshot
+#[pyfunction]
+fn load_flow(py: Python<'_>, network: &str, injections: Vec<(String, f64, f64)>) -> PyResult<String> {
+    let inj: Vec<_> = injections.into_iter().map(|(track, position_km, power_kw)| railwatt_core::network::Injection { track, position_km, power_kw }).collect();
+    let snap = py.allow_threads(|| railwatt_core::network::load_flow(network, &inj)).map_err(to_py)?;
+    serde_json::to_string(&snap).map_err(|e| to_py(Error::Simulation(e.to_string())))
+}
+
 /// validate(kind, json, train_json=None) -> [(document, path, message)]
 #[pyfunction]
 #[pyo3(signature = (kind, json, train=None))]
@@ -293,6 +301,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(indicator_names, m)?)?;
     m.add_function(wrap_pyfunction!(validate, m)?)?;
     m.add_function(wrap_pyfunction!(batch, m)?)?;
+    m.add_function(wrap_pyfunction!(load_flow, m)?)?;
     m.add("SpecError", m.py().get_type::<SpecError>())?;
     m.add("SimulationError", m.py().get_type::<SimulationError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -44,7 +44,7 @@ def load_train(train: str | Path | Mapping[str, Any] | None = None) -> Loaded:
     """A train from a library name, a path or a dict (default: the embedded regional EMU). An
     ``efficiency: {file: map.xlsx, sheet: efficiencymap}`` is replaced by the map in that workbook
     (a path relative to the train file)."""
-    loaded = _document("trains", train, library.DEFAULT_TRAIN, "train")
+    loaded = load_document("trains", train, library.DEFAULT_TRAIN, "train")
     base = Path(loaded.source).parent if not loaded.source.startswith("<") else Path.cwd()
     components = loaded.doc.get("components")
     for name, comp in components.items() if isinstance(components, dict) else ():
@@ -67,7 +67,7 @@ def load_train(train: str | Path | Mapping[str, Any] | None = None) -> Loaded:
 
 def load_topology(topology: str | Path | Mapping[str, Any]) -> Loaded:
     """A topology from ``T01``/``T02``/``T03``, a path or a dict."""
-    return _document("topologies", topology, None, "topology")
+    return load_document("topologies", topology, None, "topology")
 
 
 def train_topology(train: Loaded) -> Loaded | None:
@@ -124,7 +124,8 @@ def profile_columns(profile: Mapping[str, Any], source: str = "profile") -> dict
     return out
 
 
-def _document(kind: str, value: Any, default: str | None, what: str) -> Loaded:
+def load_document(kind: str, value: Any, default: str | None, what: str) -> Loaded:
+    """A document of a library kind from a name, a path or a dict (`default` when `value` is None)."""
     if isinstance(value, Mapping):
         return _given(value, what)
     name = value if value is not None else default

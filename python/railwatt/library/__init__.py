@@ -18,6 +18,7 @@ KINDS = {
     "profiles": (".csv", ".xlsx"),
     "tracks": (".csv", ".xlsx", ".yaml", ".yml"),
     "scenarios": (".yaml", ".yml", ".json", ".xlsx"),
+    "networks": (".yaml", ".yml", ".json"),
 }
 ENTRY_POINT_GROUP = "railwatt.library"
 
@@ -51,6 +52,7 @@ def roots() -> list[Path]:
 DEFAULT_TRAIN = "regional_emu_15kv"
 DEFAULT_PROFILE = "regional_140_example"
 DEFAULT_TRACK = "regional_140"
+DEFAULT_NETWORK = "yizhuang_metro_dc"
 
 
 def items(kind: str) -> dict[str, Path]:

@@ -3,6 +3,7 @@
 
 pub mod case;
 pub mod efficiency;
+pub mod network;
 pub mod options;
 pub mod parse;
 pub mod path;

@@ -1,0 +1,238 @@
+//! The DC load flow against cases solved by hand: closed forms of one load on a Thevenin
+//! equivalent, a scalar fixed point for two trains, and the energy conservation of random networks
+//! (losses computed from the branch currents, not booked).
+
+use railwatt_core::network::{Load, LoadState, Network};
+use railwatt_core::spec::network::NetworkSpec;
+use serde_json::json;
+
+fn network(doc: serde_json::Value) -> Network {
+    let spec: NetworkSpec = serde_json::from_value(doc).expect("a network file");
+    Network::compile(&spec).expect("a valid network")
+}
+
+/// One track, 0.02 + 0.015 ohm/km, substations at 0 and `l_km` (diode, 825 V, 0.03 ohm).
+fn two_substations(l_km: f64, kind: &str) -> Network {
+    network(json!({
+        "name": "test", "system": "dc", "nominal_voltage_v": 750.0, "max_voltage_v": 900.0, "min_voltage_v": 500.0,
+        "tracks": [{"name": "t", "contact_ohm_per_km": 0.02, "rail_ohm_per_km": 0.015}],
+        "substations": [
+            {"name": "A", "position_km": 0.0, "no_load_voltage_v": 825.0, "internal_resistance_ohm": 0.03, "type": kind},
+            {"name": "B", "position_km": l_km, "no_load_voltage_v": 825.0, "internal_resistance_ohm": 0.03, "type": kind},
+        ],
+    }))
+}
+
+fn close(a: f64, b: f64, rel: f64) -> bool {
+    (a - b).abs() <= rel * b.abs().max(1.0)
+}
+
+#[test]
+fn one_load_between_two_substations_has_the_closed_form_voltage() {
+    let net = two_substations(4.0, "diode");
+    let (x, p) = (1500.0, 2.0e6);
+    let flow = net.solve(&[Load { track: 0, x_m: x, power_w: p }]).unwrap();
+    // by hand: each side a loop of 0.035 ohm/km behind 0.03 ohm; U^2 - E U + R P = 0
+    let (r1, r2) = (0.03 + 0.035 * 1.5, 0.03 + 0.035 * 2.5);
+    let rth = r1 * r2 / (r1 + r2);
+    let u = (825.0 + (825.0f64.powi(2) - 4.0 * rth * p).sqrt()) / 2.0;
+    let l = &flow.loads[0];
+    assert!(close(l.voltage_v, u, 1e-12), "{} vs {u}", l.voltage_v);
+    assert!(close(l.current_a, p / u, 1e-12));
+    assert_eq!(l.state, LoadState::Free);
+    let (ia, ib) = ((825.0 - u) / r1, (825.0 - u) / r2);
+    assert!(close(flow.substations[0].current_a, ia, 1e-10), "{} vs {ia}", flow.substations[0].current_a);
+    assert!(close(flow.substations[1].current_a, ib, 1e-10));
+    // the busbar voltage is E less the internal drop
+    assert!(close(flow.substations[0].voltage_v, 825.0 - 0.03 * ia, 1e-12));
+    let losses = 0.035 * 1.5 * ia * ia + 0.035 * 2.5 * ib * ib;
+    assert!(close(flow.conductor_loss_w(), losses, 1e-9));
+    // the contact line and the rails carry the same current here: losses in their resistances' ratio
+    assert!(close(flow.contact_loss_w / flow.rail_loss_w, 0.02 / 0.015, 1e-9));
+}
+
+#[test]
+fn a_regenerating_train_feeds_a_motoring_one_through_the_line() {
+    // one substation at 0; a motoring train at 2 km, a regenerating one at 3 km
+    let net = network(json!({
+        "system": "dc", "nominal_voltage_v": 750.0, "max_voltage_v": 900.0, "min_voltage_v": 500.0,
+        "tracks": [{"name": "t", "contact_ohm_per_km": 0.02, "rail_ohm_per_km": 0.015}],
+        "substations": [{"name": "A", "position_km": 0.0, "no_load_voltage_v": 825.0, "internal_resistance_ohm": 0.03}],
+    }));
+    let (pm, pr) = (1.5e6, -0.8e6);
+    let flow = net.solve(&[Load { track: 0, x_m: 2000.0, power_w: pm }, Load { track: 0, x_m: 3000.0, power_w: pr }]).unwrap();
+    // by hand, a scalar fixed point: the first span carries both currents, the second the regenerated one
+    let (mut um, mut ur) = (750.0, 750.0);
+    for _ in 0..200 {
+        let (im, ir) = (pm / um, pr / ur);
+        um = 825.0 - (0.03 + 0.035 * 2.0) * (im + ir);
+        ur = um - 0.035 * 1.0 * ir;
+    }
+    let (m, r) = (&flow.loads[0], &flow.loads[1]);
+    assert!(close(m.voltage_v, um, 1e-12) && close(r.voltage_v, ur, 1e-12), "{} {} vs {um} {ur}", m.voltage_v, r.voltage_v);
+    assert!(r.voltage_v > m.voltage_v, "the regenerating train's voltage is the higher");
+    assert!(close(r.accepted_w, pr, 1e-12), "all of it is taken");
+    // the substation gives only what the regenerated power does not cover
+    let s = &flow.substations[0];
+    assert!(close(s.power_w, pm + pr + flow.conductor_loss_w(), 1e-12));
+}
+
+#[test]
+fn with_diode_substations_regeneration_alone_is_held_at_the_maximum_voltage() {
+    let net = two_substations(4.0, "diode");
+    let flow = net.solve(&[Load { track: 0, x_m: 1000.0, power_w: -1.0e6 }]).unwrap();
+    let l = &flow.loads[0];
+    assert_eq!(l.state, LoadState::Curtailed);
+    assert!(close(l.voltage_v, 900.0, 1e-12), "{}", l.voltage_v);
+    assert!(l.accepted_w.abs() < 1e-6, "nothing takes it: {}", l.accepted_w);
+    for s in &flow.substations {
+        assert!(s.current_a.abs() < 1e-9 && s.grid_power_w.abs() < 1e-6);
+    }
+}
+
+#[test]
+fn reversible_substations_take_regeneration_back_to_the_grid() {
+    let net = two_substations(4.0, "reversible");
+    let p = -1.0e6;
+    let flow = net.solve(&[Load { track: 0, x_m: 1000.0, power_w: p }]).unwrap();
+    let (r1, r2) = (0.03 + 0.035 * 1.0, 0.03 + 0.035 * 3.0);
+    let rth = r1 * r2 / (r1 + r2);
+    // U = E + R |I|, |I| = |P| / U: U^2 - E U - R |P| = 0
+    let u = (825.0 + (825.0f64.powi(2) + 4.0 * rth * -p).sqrt()) / 2.0;
+    let l = &flow.loads[0];
+    assert_eq!(l.state, LoadState::Free);
+    assert!(close(l.voltage_v, u, 1e-12), "{} vs {u}", l.voltage_v);
+    let (ia, ib) = ((825.0 - u) / r1, (825.0 - u) / r2);
+    let (a, b) = (&flow.substations[0], &flow.substations[1]);
+    assert!(close(a.current_a, ia, 1e-10) && close(b.current_a, ib, 1e-10));
+    // the grid gets the EMF's power after the inverter (0.97 by default)
+    assert!(close(a.grid_power_w, 0.97 * 825.0 * ia, 1e-10), "{} vs {}", a.grid_power_w, 0.97 * 825.0 * ia);
+    let loss = 0.03 * ia * ia + 0.03 * 825.0 * -ia;
+    assert!(close(a.loss_w, loss, 1e-10));
+}
+
+#[test]
+fn a_load_beyond_what_the_line_can_carry_is_reduced_at_low_voltage() {
+    // 8 km span: R_th = 0.155 ohm, at most E^2 / 4 R = 1.10 MW at 412 V; the train asks 3 MW
+    let net = two_substations(8.0, "diode");
+    let p = 3.0e6;
+    let flow = net.solve(&[Load { track: 0, x_m: 4000.0, power_w: p }]).unwrap();
+    let rth = (0.03 + 0.035 * 4.0) / 2.0;
+    // threshold 600 V (500 V + 40 % of 250 V): P(U) = P (U - 500) / 100; U^2 - (E - k) U - k 500 = 0
+    let k = rth * p / 100.0;
+    let b = 825.0 - k;
+    let u = (b + (b * b + 4.0 * k * 500.0).sqrt()) / 2.0;
+    let l = &flow.loads[0];
+    assert_eq!(l.state, LoadState::LowVoltage);
+    assert!(close(l.voltage_v, u, 1e-12), "{} vs {u}", l.voltage_v);
+    assert!(close(l.accepted_w, p * (u - 500.0) / 100.0, 1e-10));
+    assert!(l.accepted_w.is_finite() && l.accepted_w < p);
+}
+
+#[test]
+fn an_outage_moves_the_feeding_to_the_substations_left() {
+    let mut spec: NetworkSpec = serde_json::from_value(json!({
+        "system": "dc", "nominal_voltage_v": 1500.0, "max_voltage_v": 1800.0, "min_voltage_v": 1000.0,
+        "tracks": [{"name": "t", "contact_ohm_per_km": 0.03, "rail_ohm_per_km": 0.02}],
+        "substations": [
+            {"name": "A", "position_km": 0.0, "no_load_voltage_v": 1650.0, "internal_resistance_ohm": 0.05},
+            {"name": "B", "position_km": 5.0, "no_load_voltage_v": 1650.0, "internal_resistance_ohm": 0.05},
+            {"name": "C", "position_km": 10.0, "no_load_voltage_v": 1650.0, "internal_resistance_ohm": 0.05},
+        ],
+    }))
+    .unwrap();
+    spec.substations[1].in_service = false;
+    let net = Network::compile(&spec).unwrap();
+    let p = 2.0e6;
+    let flow = net.solve(&[Load { track: 0, x_m: 5000.0, power_w: p }]).unwrap();
+    // by hand: two equal sides of 0.05 + 0.05 * 5 ohm
+    let rth = (0.05 + 0.25) / 2.0;
+    let u = (1650.0 + (1650.0f64.powi(2) - 4.0 * rth * p).sqrt()) / 2.0;
+    assert!(close(flow.loads[0].voltage_v, u, 1e-12));
+    assert_eq!(flow.substations[1].current_a, 0.0);
+    assert!(close(flow.substations[0].current_a, flow.substations[2].current_a, 1e-12));
+}
+
+mod random_networks {
+    use super::*;
+    use proptest::prelude::*;
+    use railwatt_core::network::Flow;
+
+    /// The checks a solution must pass whatever the network: conservation with the losses computed
+    /// from the branch voltages, and every state's own law.
+    fn check(net: &Network, loads: &[Load], flow: &Flow) {
+        let throughput: f64 = flow.substations.iter().map(|s| s.power_w.abs()).sum::<f64>() + loads.iter().map(|l| l.power_w.abs()).sum::<f64>() + 1.0;
+        let fed: f64 = flow.substations.iter().map(|s| s.power_w).sum();
+        let taken: f64 = flow.loads.iter().map(|l| l.accepted_w).sum();
+        let residual = (fed - taken - flow.conductor_loss_w()) / throughput;
+        assert!(residual.abs() <= 1e-9, "line balance {residual:e}");
+        let grid: f64 = flow.substations.iter().map(|s| s.grid_power_w).sum();
+        let sub_loss: f64 = flow.substations.iter().map(|s| s.loss_w).sum();
+        let residual = (grid - taken - flow.conductor_loss_w() - sub_loss) / throughput;
+        assert!(residual.abs() <= 1e-9, "grid balance {residual:e}");
+        for (s, r) in net.substations.iter().zip(&flow.substations) {
+            assert!(r.voltage_v.is_finite() && r.current_a.is_finite());
+            if !s.in_service {
+                assert_eq!(r.current_a, 0.0);
+            }
+            if !s.reversible {
+                assert!(r.current_a >= -1e-6, "a diode substation takes nothing back: {}", r.current_a);
+            }
+            assert!(r.current_a <= s.i_max * (1.0 + 1e-12) + 1e-9, "{} above its limit {}", r.current_a, s.i_max);
+            assert!(r.current_a >= -s.i_back_max * (1.0 + 1e-12) - 1e-9);
+            assert!(r.loss_w >= -1e-9);
+        }
+        for (l, r) in loads.iter().zip(&flow.loads) {
+            assert!(r.voltage_v.is_finite() && r.accepted_w.is_finite());
+            match r.state {
+                LoadState::Curtailed => {
+                    assert!(close(r.voltage_v, net.max_v, 1e-9), "held at the maximum: {}", r.voltage_v);
+                    assert!(r.accepted_w >= l.power_w - 1e-6 * l.power_w.abs() && r.accepted_w <= 1e-6, "{} of {}", r.accepted_w, l.power_w);
+                }
+                LoadState::Free => assert!(close(r.accepted_w, l.power_w, 1e-9), "{} of {}", r.accepted_w, l.power_w),
+                LoadState::LowVoltage => assert!(r.accepted_w >= -1e-9 && r.accepted_w <= l.power_w * (1.0 + 1e-12)),
+            }
+            if l.power_w < 0.0 {
+                assert!(r.voltage_v <= net.max_v * (1.0 + 1e-9), "{} above the maximum", r.voltage_v);
+            }
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 300, .. ProptestConfig::default() })]
+
+        #[test]
+        fn every_solution_conserves_energy_and_keeps_its_states(
+            n_tracks in 1usize..4,
+            subs in prop::collection::vec((0.0f64..1.0, 1.0f64..1.15, 0.01f64..0.1, any::<bool>(), prop::option::of(1000.0f64..8000.0), prop::bool::weighted(0.9), prop::option::of(500.0f64..4000.0)), 1..8),
+            loads in prop::collection::vec((0usize..3, -0.1f64..1.1, -3000.0f64..4000.0), 0..30),
+            bonds in prop::collection::vec(0.0f64..1.0, 0..3),
+            length_km in 2.0f64..20.0,
+            rc in 0.005f64..0.05,
+            rr in 0.005f64..0.05,
+        ) {
+            let tracks: Vec<_> = (0..n_tracks).map(|t| json!({"name": format!("t{t}"), "contact_ohm_per_km": rc * (1.0 + 0.3 * t as f64), "rail_ohm_per_km": rr})).collect();
+            let mut substations: Vec<_> = subs.iter().enumerate().map(|(k, &(x, e, r, rev, pmax, on, back))| {
+                let mut s = json!({"name": format!("S{k}"), "position_km": x * length_km, "no_load_voltage_v": 750.0 * e, "internal_resistance_ohm": r,
+                    "type": if rev { "reversible" } else { "diode" }, "in_service": on});
+                if let Some(p) = pmax { s["max_power_kw"] = json!(p); }
+                if let (true, Some(b)) = (rev, back) { s["max_feedback_kw"] = json!(b); }
+                s
+            }).collect();
+            substations[0]["in_service"] = json!(true);
+            let net = network(json!({
+                "name": "random", "system": "dc", "nominal_voltage_v": 750.0, "max_voltage_v": 900.0, "min_voltage_v": 500.0,
+                "tracks": tracks, "substations": substations, "cross_bonds_km": bonds.iter().map(|b| b * length_km).collect::<Vec<_>>(),
+            }));
+            let loads: Vec<Load> = loads.iter().map(|&(t, x, p)| Load { track: t % n_tracks, x_m: x * length_km * 1e3, power_w: p * 1e3 }).collect();
+            match net.solve(&loads) {
+                Ok(flow) => check(&net, &loads, &flow),
+                // an overload whose voltage collapses before the trains limit their current
+                Err(e) => {
+                    eprintln!("no solution: {e}");
+                    prop_assert!(e.to_string().contains("more than it can carry"), "{e}")
+                }
+            }
+        }
+    }
+}
