@@ -22,7 +22,7 @@ pub mod vehicle;
 pub use error::{Error, Result, SpecIssue};
 pub use profile::Trajectory;
 pub use results::{Columns, Results, Summary};
-pub use simulate::{simulate, simulate_profile, simulate_profile_recorded, simulate_recorded, Model};
+pub use simulate::{simulate, simulate_profile, simulate_profile_recorded, simulate_recorded, Model, Runner};
 pub use spec::case::{Case, CaseSpec, Override, Task};
 
 /// Runs a case: plans its track and simulates the plan, or simulates the given `profile` when the

@@ -236,3 +236,50 @@ mod random_networks {
         }
     }
 }
+
+#[test]
+fn a_reversed_track_is_the_same_line_the_other_way() {
+    use railwatt_core::spec::track::{TrackRow, TrackSpec};
+    let row = |stop: &str, d: f64, v: f64, h: f64, t: Option<f64>, dwell: Option<f64>, tunnel: bool| TrackRow {
+        stop: (!stop.is_empty()).then(|| stop.to_string()),
+        distance_km: d,
+        speed_limit_kmh: v,
+        height_m: Some(h),
+        travel_time_s: t,
+        stopping_time_min: dwell,
+        tunnel,
+        ..Default::default()
+    };
+    let track = TrackSpec {
+        name: "t".into(),
+        source: String::new(),
+        rows: vec![
+            row("A", 10.0, 80.0, 100.0, None, Some(0.0), false),
+            row("", 11.0, 100.0, 110.0, None, None, true),
+            row("B", 13.0, 60.0, 130.0, Some(150.0), Some(0.5), false),
+            row("C", 14.0, 0.0, 120.0, Some(70.0), Some(0.0), false),
+        ],
+    };
+    let r = track.reversed();
+    let d: Vec<f64> = r.rows.iter().map(|x| x.distance_km).collect();
+    assert_eq!(d, vec![10.0, 11.0, 13.0, 14.0]);
+    let stops: Vec<_> = r.rows.iter().map(|x| x.stop.clone().unwrap_or_default()).collect();
+    assert_eq!(stops, vec!["C", "B", "", "A"]);
+    // C -> B runs under B's old stretch (60 km/h), B -> km 11 under 100 in the tunnel, then 80
+    let v: Vec<f64> = r.rows.iter().map(|x| x.speed_limit_kmh).collect();
+    assert_eq!(v, vec![60.0, 100.0, 80.0, 0.0]);
+    assert!(r.rows[1].tunnel && !r.rows[2].tunnel);
+    let h: Vec<f64> = r.rows.iter().map(|x| x.height_m.unwrap()).collect();
+    assert_eq!(h, vec![120.0, 130.0, 110.0, 100.0]);
+    assert_eq!(r.rows[2].travel_time_s, None);
+    assert_eq!((r.rows[1].travel_time_s, r.rows[3].travel_time_s), (Some(70.0), Some(150.0)));
+    assert_eq!(r.rows[1].stopping_time_min, Some(0.5));
+    let mut is = railwatt_core::error::Issues::new("track");
+    r.validate(&mut is);
+    assert!(is.is_empty(), "{:?}", is.list);
+    // twice reversed is the line itself
+    let rr = r.reversed();
+    for (a, b) in rr.rows.iter().zip(&track.rows) {
+        assert_eq!((a.distance_km, a.speed_limit_kmh, a.height_m, a.tunnel), (b.distance_km, b.speed_limit_kmh, b.height_m, b.tunnel));
+    }
+}

@@ -530,9 +530,11 @@ impl Circuit {
         let mut jac = Band::new(n, self.kl, self.ku);
         let scale_i = loads.iter().map(|l| l.power_w.abs()).sum::<f64>() / net.nominal_v + 1.0;
         let norm = |f: &[f64]| f.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        // the aim, near the rounding of the currents' sums; where rounding stops the descent
-        // (very short conductors), what is still taken as converged
-        let (aim, enough) = (1e-12 * scale_i, 1e-9 * scale_i);
+        // the aim, near the rounding of the currents' sums; where rounding stops the descent (very
+        // short or stiff conductors: a voltage's last bit times their conductance), what is still
+        // taken as converged
+        let noise = 8.0 * f64::EPSILON * net.max_v * self.branches.iter().fold(0.0f64, |m, b| m.max(b.2));
+        let (aim, enough) = ((1e-12 * scale_i).max(noise), (1e-9 * scale_i).max(10.0 * noise));
         self.residual(net, loads, curtailed, lambda, x, &mut f, None, false);
         let mut r = norm(&f);
         for _ in 0..MAX_NEWTON {

@@ -1,13 +1,16 @@
 //! Traction power networks: many trains on one supply. `flow` solves one snapshot (the load flow
-//! of a DC network with constant-power trains); the network file is `spec::network`.
+//! of a DC network with constant-power trains), `run` steps many trains and the network in time;
+//! the network file is `spec::network`.
 //!
 //! The layer is built for DC first; an AC system is another circuit behind the same `Load` and
 //! `Flow` (complex voltages, autotransformers), so that what drives it does not change.
 
 mod band;
 pub mod flow;
+pub mod run;
 
 pub use flow::{Flow, Load, LoadResult, LoadState, Network, SubstationResult};
+pub use run::{run_network, Direction, NetworkResults, NetworkRunSpec, NetworkSummary, TrainEntry};
 
 use crate::error::{Error, Result};
 use crate::spec::network::NetworkSpec;

@@ -440,43 +440,29 @@ impl Plan {
 
     /// The trajectory as a profile for the energy simulation: one sample per step boundary.
     pub fn to_profile(&self) -> ProfileSpec {
-        let n = self.steps.len();
-        let mut p = ProfileSpec {
-            time_s: Vec::with_capacity(n + 1),
-            speed_mps: Vec::with_capacity(n + 1),
-            position_m: Some(Vec::with_capacity(n + 1)),
-            gradient_permille: Some(Vec::with_capacity(n + 1)),
-            curve_radius_m: Some(Vec::with_capacity(n + 1)),
-            tunnel: Some(Vec::with_capacity(n + 1)),
-            neutral_section: Some(Vec::with_capacity(n + 1)),
-            electrified: Some(Vec::with_capacity(n + 1)),
-            receptivity_kw: Some(Vec::with_capacity(n + 1)),
-        };
-        let push = |p: &mut ProfileSpec, t: f64, v: f64, st: &Step, s: f64| {
-            p.time_s.push(t);
-            p.speed_mps.push(v);
-            let radius = st.profile_radius();
-            for (col, x) in [
-                (&mut p.position_m, s),
-                (&mut p.gradient_permille, st.gradient_permille),
-                (&mut p.curve_radius_m, radius),
-                (&mut p.receptivity_kw, st.receptivity_w * 1e-3),
-            ] {
-                if let Some(c) = col.as_mut() {
-                    c.push(x);
-                }
-            }
-            for (col, x) in [(&mut p.tunnel, st.tunnel), (&mut p.neutral_section, st.neutral), (&mut p.electrified, st.electrified)] {
-                if let Some(c) = col.as_mut() {
-                    c.push(x);
-                }
-            }
-        };
+        let mut p = empty_profile(self.steps.len() + 1);
         for st in &self.steps {
-            push(&mut p, st.t, st.v0, st, st.s);
+            push_sample(&mut p, st.t, st.v0, st, st.s);
         }
         if let Some(last) = self.steps.last() {
-            push(&mut p, last.t + last.dt, last.v1, last, last.s + last.ds);
+            push_sample(&mut p, last.t + last.dt, last.v1, last, last.s + last.ds);
+        }
+        p
+    }
+
+    /// The trajectory as a profile sampled every `dt` seconds from its start (what runs in step
+    /// with other trains), each sample with the track attributes of the step it starts; it ends
+    /// at the first sample at or after the arrival, at the arrival's position and speed.
+    pub fn resampled_profile(&self, dt: f64) -> ProfileSpec {
+        let samples = self.resample(dt);
+        let mut p = empty_profile(samples.len() + 1);
+        for x in &samples {
+            push_sample(&mut p, x.t, x.v, &x.step, x.s);
+        }
+        if let (Some(last), Some(end)) = (samples.last(), self.steps.last()) {
+            if last.t < end.t + end.dt - 1e-9 {
+                push_sample(&mut p, last.t + dt, end.v1, end, end.s + end.ds);
+            }
         }
         p
     }
@@ -509,5 +495,39 @@ impl Plan {
             i += 1;
         }
         out
+    }
+}
+
+fn empty_profile(n: usize) -> ProfileSpec {
+    fn col<T>(n: usize) -> Option<Vec<T>> {
+        Some(Vec::with_capacity(n))
+    }
+    ProfileSpec {
+        time_s: Vec::with_capacity(n),
+        speed_mps: Vec::with_capacity(n),
+        position_m: col(n),
+        gradient_permille: col(n),
+        curve_radius_m: col(n),
+        tunnel: col(n),
+        neutral_section: col(n),
+        electrified: col(n),
+        receptivity_kw: col(n),
+    }
+}
+
+/// Appends a sample at time `t`, speed `v` and position `s` with the attributes of step `st`.
+fn push_sample(p: &mut ProfileSpec, t: f64, v: f64, st: &Step, s: f64) {
+    p.time_s.push(t);
+    p.speed_mps.push(v);
+    let radius = st.profile_radius();
+    for (col, x) in [(&mut p.position_m, s), (&mut p.gradient_permille, st.gradient_permille), (&mut p.curve_radius_m, radius), (&mut p.receptivity_kw, st.receptivity_w * 1e-3)] {
+        if let Some(c) = col.as_mut() {
+            c.push(x);
+        }
+    }
+    for (col, x) in [(&mut p.tunnel, st.tunnel), (&mut p.neutral_section, st.neutral), (&mut p.electrified, st.electrified)] {
+        if let Some(c) = col.as_mut() {
+            c.push(x);
+        }
     }
 }

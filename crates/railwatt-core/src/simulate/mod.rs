@@ -71,29 +71,90 @@ pub fn simulate(model: &Model, traj: &Trajectory) -> Result<Results> {
 /// measure what they need ([`Lookahead`]); after the run, the storage is brought back to its start
 /// state through the chain to value its change at the pantograph (`restore`).
 pub fn simulate_recorded(model: &Model, traj: &Trajectory, record: bool) -> Result<Results> {
-    let n = traj.steps();
-    if n == 0 {
-        return Err(Error::spec("profile", "time_s", "a profile needs at least 2 samples"));
+    let mut runner = Runner::new(model, traj, record)?;
+    for i in 0..traj.steps() {
+        let r = traj.receptivity_w[i];
+        runner.solve(i, if r.is_nan() { model.chain.receptivity_w } else { r })?;
+        runner.commit();
     }
-    let mut look = Lookahead::new(model, traj);
-    if look.needs_measuring() {
-        run(model, traj, &mut look, None)?;
-        look.settle(model);
-    }
-    let mut recorder = Recorder::new(&model.chain, n, record);
-    let (ledger, st) = run(model, traj, &mut look, Some(&mut recorder))?;
-    let restore_j = restore::restore_energy(model, &st, &ledger.storage_rates_w());
-    let summary = Summary::from_ledger(ledger, model, traj, &st, restore_j);
-    Ok(Results { columns: recorder.into_columns(), summary })
+    Ok(runner.finish())
 }
 
-/// One pass of the time loop: the references set, each step solved, then recorded and booked;
-/// without a recorder, the look-ahead's first pass, which only observes.
-fn run(model: &Model, traj: &Trajectory, look: &mut Lookahead, mut recorder: Option<&mut Recorder>) -> Result<(Ledger, chain::State)> {
+/// The time loop of one train, a step at a time, for a caller that decides each step's
+/// receptivity (a network, where it emerges from the other trains): [`Runner::solve`] a step,
+/// solve it again with another receptivity if need be, then [`Runner::commit`] it. A
+/// charge-sustaining storage's look-ahead pass is run when the runner is made.
+pub struct Runner<'a> {
+    model: &'a Model,
+    traj: &'a Trajectory,
+    look: Lookahead,
+    recorder: Recorder,
+    ledger: Ledger,
+    st: chain::State,
+    adhesion_n: (f64, f64),
+    pending: Option<Step>,
+}
+
+impl<'a> Runner<'a> {
+    pub fn new(model: &'a Model, traj: &'a Trajectory, record: bool) -> Result<Runner<'a>> {
+        let n = traj.steps();
+        if n == 0 {
+            return Err(Error::spec("profile", "time_s", "a profile needs at least 2 samples"));
+        }
+        let mut look = Lookahead::new(model, traj);
+        if look.needs_measuring() {
+            observe(model, traj, &mut look)?;
+            look.settle(model);
+        }
+        let ch = &model.chain;
+        let veh = &model.vehicle;
+        Ok(Runner {
+            model,
+            traj,
+            look,
+            recorder: Recorder::new(ch, n, record),
+            ledger: Ledger::new(ch),
+            st: ch.new_state(),
+            // the largest traction and braking forces adhesion allows, N
+            adhesion_n: (veh.adhesion_traction * veh.traction_mass * G, veh.adhesion_braking * veh.traction_mass * G),
+            pending: None,
+        })
+    }
+
+    /// Solves step `i` with the catenary taking back at most `receptivity_w` (W, infinite:
+    /// unlimited); returns the pantograph power (W, > 0 drawn). Nothing is kept until
+    /// [`Runner::commit`]; solving the same step again replaces it.
+    pub fn solve(&mut self, i: usize, receptivity_w: f64) -> Result<f64> {
+        self.look.set(i, &mut self.st);
+        self.st.receptivity_w = receptivity_w;
+        let step = solve_step(self.model, self.traj, &mut self.st, i, self.adhesion_n)?;
+        let p = step.p_pant;
+        self.pending = Some(step);
+        Ok(p)
+    }
+
+    /// Records and books the step last solved, and moves the storage on.
+    pub fn commit(&mut self) {
+        if let Some(step) = self.pending.take() {
+            let ch = &self.model.chain;
+            self.recorder.record(&step, &self.st, ch, self.traj);
+            self.ledger.book(&step, &self.st, ch, self.traj);
+            ch.commit_storage(&mut self.st);
+        }
+    }
+
+    /// The results of the steps committed (the whole trajectory's, when every step was).
+    pub fn finish(self) -> Results {
+        let restore_j = restore::restore_energy(self.model, &self.st, &self.ledger.storage_rates_w());
+        let summary = Summary::from_ledger(self.ledger, self.model, self.traj, &self.st, restore_j);
+        Results { columns: self.recorder.into_columns(), summary }
+    }
+}
+
+/// The look-ahead's first pass, which only observes: the references set, each step solved.
+fn observe(model: &Model, traj: &Trajectory, look: &mut Lookahead) -> Result<()> {
     let ch = &model.chain;
-    let mut ledger = Ledger::new(ch);
     let mut st = ch.new_state();
-    // the largest traction and braking forces adhesion allows, N
     let veh = &model.vehicle;
     let adhesion_n = (veh.adhesion_traction * veh.traction_mass * G, veh.adhesion_braking * veh.traction_mass * G);
     for i in 0..traj.steps() {
@@ -101,16 +162,10 @@ fn run(model: &Model, traj: &Trajectory, look: &mut Lookahead, mut recorder: Opt
         let r = traj.receptivity_w[i];
         st.receptivity_w = if r.is_nan() { ch.receptivity_w } else { r };
         let step = solve_step(model, traj, &mut st, i, adhesion_n)?;
-        match recorder.as_deref_mut() {
-            Some(r) => {
-                r.record(&step, &st, ch, traj);
-                ledger.book(&step, &st, ch, traj);
-            }
-            None => look.observe(i, &st, model, step.dt),
-        }
+        look.observe(i, &st, model, step.dt);
         ch.commit_storage(&mut st);
     }
-    Ok((ledger, st))
+    Ok(())
 }
 
 /// One time step as solved: the motion (SI units), the forces at the wheel and the power the chain

@@ -220,3 +220,46 @@ impl TrackSpec {
         r.arrival_s.unwrap_or(dep) - dep
     }
 }
+
+impl TrackSpec {
+    /// The same line run the other way (a validated track): distances measured from the other
+    /// end, each stretch's attributes (speed limit, curve, tunnel, neutral section, catenary,
+    /// receptivity) moved to the row that now starts it, heights kept at their points, and the
+    /// timetable as running times between the stations and their dwells.
+    pub fn reversed(&self) -> TrackSpec {
+        let rows = &self.rows;
+        let n = rows.len();
+        let (first, last) = (rows[0].distance_km, rows[n - 1].distance_km);
+        let stations: Vec<usize> = (0..n).filter(|&i| rows[i].is_stop()).collect();
+        let mut out: Vec<TrackRow> = Vec::with_capacity(n);
+        for j in 0..n {
+            let i = n - 1 - j;
+            let r = &rows[i];
+            let mut row = TrackRow {
+                stop: r.stop.clone(),
+                distance_km: first + (last - r.distance_km),
+                height_m: r.height_m,
+                speed_limit_kmh: 0.0,
+                ..Default::default()
+            };
+            if i > 0 {
+                let seg = &rows[i - 1];
+                row.speed_limit_kmh = seg.speed_limit_kmh;
+                row.curve_radius_m = seg.curve_radius_m;
+                row.tunnel = seg.tunnel;
+                row.neutral_section = seg.neutral_section;
+                row.electrified = seg.electrified;
+                row.receptivity_kw = seg.receptivity_kw;
+            }
+            if r.is_stop() {
+                row.stopping_time_min = Some(r.dwell_s() / 60.0);
+                // the running time from the station before it, now: the one after it
+                if let Some(k) = stations.iter().position(|&s| s == i).and_then(|p| stations.get(p + 1)) {
+                    row.travel_time_s = Some(self.scheduled_s(i, *k));
+                }
+            }
+            out.push(row);
+        }
+        TrackSpec { name: format!("{} (reversed)", self.name), source: self.source.clone(), rows: out }
+    }
+}

@@ -1,0 +1,544 @@
+//! Many trains on one DC network, in step. Each train is planned on the line (once per kind and
+//! direction), its trajectory sampled every `time_step_s`, and its chain stepped in time
+//! ([`Runner`]). At every step each train on the line asks its pantograph power of its chain
+//! with an unlimited catenary; the network is solved with those powers; a train whose
+//! regeneration the network cannot take (held at the maximum voltage) solves its step again with
+//! what the network takes as its receptivity, so that the rest goes to its rheostat, storage or
+//! friction brakes through its own chain. Receptivity is a result.
+//!
+//! What is not modelled yet: a train whose voltage falls below the low-voltage threshold draws
+//! less than its chain asks (the load flow reduces it), but its trajectory is not slowed; the
+//! energy it could not draw is reported (`low_voltage_shortfall_kwh`), and so is the time.
+
+use super::flow::{Flow, Load, LoadState, Network};
+use crate::error::{Error, Result, SpecIssue};
+use crate::planner::Plan;
+use crate::profile::Trajectory;
+use crate::results::{Columns, Results, Summary};
+use crate::simulate::{Model, Runner};
+use crate::spec::case::{resolve, CaseSpec, Task};
+use crate::spec::network::NetworkSpec;
+use crate::spec::{ReceptivityAt, Smoothing};
+use serde::{Deserialize, Serialize};
+
+/// A network run as the front ends give it: the network, the kinds of train (cases with the
+/// line as their track), and the trains.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NetworkRunSpec {
+    pub network: serde_json::Value,
+    pub cases: Vec<CaseSpec>,
+    pub trains: Vec<TrainEntry>,
+    #[serde(default = "one_second")]
+    pub time_step_s: f64,
+    /// Keep the time series (the network's, and each train's position, power and voltage).
+    #[serde(default = "yes")]
+    pub record: bool,
+}
+
+/// How often one step's network is solved again after trains re-solved their chains.
+const MAX_RESOLVES: usize = 8;
+
+fn one_second() -> f64 {
+    1.0
+}
+fn yes() -> bool {
+    true
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrainEntry {
+    pub id: String,
+    /// Index into the run's `cases`.
+    pub case: usize,
+    /// The network track it runs on.
+    pub track: String,
+    #[serde(default)]
+    pub direction: Direction,
+    /// When it leaves its first station, s.
+    pub departure_s: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Direction {
+    /// Toward increasing `distance_km`.
+    #[default]
+    Forward,
+    Backward,
+}
+
+/// A kind of train planned in one direction: its model and sampled trajectory, and where on the
+/// route its positions lie.
+struct Prepared {
+    model: Model,
+    traj: Trajectory,
+    /// Route km of its start, and +1 / -1 as it runs.
+    start_km: f64,
+    sign: f64,
+    warnings: Vec<String>,
+}
+
+fn prepare(case: &CaseSpec, direction: Direction, dt: f64) -> Result<Prepared> {
+    let c = resolve(case.docs(), Task::PlanAndSimulate)?;
+    let run = || -> Result<Prepared> {
+        let topology = c.topology.as_ref().ok_or_else(|| Error::spec("case", "topology", "no topology was chosen"))?;
+        let line = c.track.as_ref().ok_or_else(|| Error::spec("case", "track", "a train on a network needs the line as its track"))?;
+        let track = match direction {
+            Direction::Forward => line.clone(),
+            Direction::Backward => line.reversed(),
+        };
+        let mut warnings = c.warnings.clone();
+        let mut options = c.options.clone();
+        if options.receptivity_at != ReceptivityAt::Pantograph {
+            warnings.push("receptivity_at: on a network the line takes back what it can at the pantograph (dc_link is not used)".into());
+            options.receptivity_at = ReceptivityAt::Pantograph;
+        }
+        let model = Model::compile(&c.train, topology, &options)?;
+        let plan: Plan = crate::plan_specs(&c.train, &track, &c.plan_options, Some((topology, &options)))?;
+        let traj = Trajectory::from_spec(&plan.resampled_profile(dt), Smoothing::Off)?;
+        let (first, last) = (line.rows[0].distance_km, line.rows[line.rows.len() - 1].distance_km);
+        let (start_km, sign) = match direction {
+            Direction::Forward => (first, 1.0),
+            Direction::Backward => (last, -1.0),
+        };
+        Ok(Prepared { model, traj, start_km, sign, warnings })
+    };
+    run().map_err(|e| c.named(e))
+}
+
+/// One train of the run as it went.
+#[derive(Debug, Clone, Serialize)]
+pub struct TrainOut {
+    pub id: String,
+    pub train: String,
+    pub track: String,
+    pub direction: Direction,
+    pub departure_s: f64,
+    pub arrival_s: f64,
+    /// What the network gave it (and took back), kWh.
+    pub energy_pantograph_net_kwh: f64,
+    pub energy_regenerated_kwh: f64,
+    /// Regeneration the network could not take (to its rheostat, storage or friction brakes).
+    pub curtailed_kwh: f64,
+    pub voltage_min_v: f64,
+    pub voltage_max_v: f64,
+    /// Time below the network's low-voltage threshold, and what it could not draw there.
+    pub low_voltage_s: f64,
+    pub low_voltage_shortfall_kwh: f64,
+    /// How much later than planned it arrived because low voltage slowed it: not modelled yet
+    /// (`null`), see `low_voltage_shortfall_kwh`.
+    pub delayed_s: Option<f64>,
+    /// The train's own summary (its chain's energies and balances).
+    pub summary: Summary,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct SubstationOut {
+    pub name: String,
+    pub position_km: f64,
+    pub in_service: bool,
+    /// From the grid, net of what it fed back (after its inverter), kWh.
+    pub energy_kwh: f64,
+    pub energy_fed_back_kwh: f64,
+    pub losses_kwh: f64,
+    pub peak_power_kw: f64,
+    /// The highest mean power over any 15 minutes of the run (the whole run if shorter).
+    pub peak_power_15min_kw: f64,
+    pub rms_current_a: f64,
+    pub peak_current_a: f64,
+}
+
+/// The network's summary (`railwatt network run --json`).
+#[derive(Debug, Clone, Serialize)]
+pub struct NetworkSummary {
+    pub network: String,
+    pub trains_count: usize,
+    pub start_s: f64,
+    pub end_s: f64,
+    pub time_step_s: f64,
+    pub steps: usize,
+    pub network_solves: usize,
+    /// From the grid into all substations, net of what reversible ones fed back.
+    pub energy_substations_kwh: f64,
+    pub energy_substations_fed_back_kwh: f64,
+    pub energy_trains_pantograph_net_kwh: f64,
+    pub energy_conductor_losses_kwh: f64,
+    pub energy_contact_losses_kwh: f64,
+    pub energy_rail_losses_kwh: f64,
+    pub energy_substation_losses_kwh: f64,
+    /// Fed into the line by braking trains.
+    pub energy_regenerated_kwh: f64,
+    /// Of that, what other trains drew in the same steps (at most their demand).
+    pub energy_regenerated_used_by_trains_kwh: f64,
+    /// Offered by braking trains but not taken by the line (held at the maximum voltage).
+    pub energy_regeneration_curtailed_kwh: f64,
+    pub energy_low_voltage_shortfall_kwh: f64,
+    /// |substations - trains - conductor losses - substation losses| / throughput.
+    pub network_balance_residual: f64,
+    /// At the trains' pantographs and the substations' busbars.
+    pub voltage_min_v: f64,
+    pub voltage_max_v: f64,
+    pub substations: Vec<SubstationOut>,
+    pub trains: Vec<TrainOut>,
+    pub warnings: Vec<String>,
+}
+
+/// A network run's results: the summary, the network's time series (one row per step) and the
+/// trains' (one row per train and step on the line), when recorded.
+#[derive(Debug, Clone)]
+pub struct NetworkResults {
+    pub summary: NetworkSummary,
+    pub network: Columns,
+    pub trains: Columns,
+}
+
+/// Per-substation sums over the run.
+#[derive(Default, Clone)]
+struct SubAcc {
+    grid_j: f64,
+    abs_j: f64,
+    fed_back_j: f64,
+    loss_j: f64,
+    i2s: f64,
+    peak_w: f64,
+    peak_i: f64,
+    /// Grid power per step, for the 15-minute means.
+    power_w: Vec<f64>,
+}
+
+#[derive(Default, Clone)]
+struct TrainAcc {
+    net_j: f64,
+    regen_j: f64,
+    curtailed_j: f64,
+    v_min: f64,
+    v_max: f64,
+    low_s: f64,
+    shortfall_j: f64,
+}
+
+/// Runs the trains on the network (see the module).
+pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Result<NetworkResults> {
+    let net_spec: NetworkSpec = crate::spec::from_value("network", &spec.network)?;
+    let net = Network::compile(&net_spec)?;
+    let dt = spec.time_step_s;
+    let mut issues = Vec::new();
+    if !(dt.is_finite() && dt > 0.0 && dt <= 60.0) {
+        issues.push(SpecIssue::new("network run", "time_step_s", format!("{dt} s: expected a step in (0, 60] s")));
+    }
+    if spec.trains.is_empty() {
+        issues.push(SpecIssue::new("network run", "trains", "no train runs on the network"));
+    }
+    let mut tracks = Vec::with_capacity(spec.trains.len());
+    for (k, t) in spec.trains.iter().enumerate() {
+        let p = format!("trains[{k}]");
+        match net_spec.track_index(&t.track) {
+            Some(i) => tracks.push(i),
+            None => {
+                let names: Vec<&str> = net_spec.tracks.iter().map(|t| t.name.as_str()).collect();
+                issues.push(SpecIssue::new("network run", format!("{p}.track"), format!("no track '{}' in the network (its tracks: {})", t.track, names.join(", "))));
+            }
+        }
+        if t.case >= spec.cases.len() {
+            issues.push(SpecIssue::new("network run", format!("{p}.case"), format!("no case {} (there are {})", t.case, spec.cases.len())));
+        }
+        if !t.departure_s.is_finite() {
+            issues.push(SpecIssue::new("network run", format!("{p}.departure_s"), "not a finite number"));
+        }
+        if spec.trains[..k].iter().any(|o| o.id == t.id) {
+            issues.push(SpecIssue::new("network run", format!("{p}.id"), format!("the train id '{}' is used twice", t.id)));
+        }
+    }
+    if !issues.is_empty() {
+        return Err(Error::Spec(issues));
+    }
+    // every kind of train planned once per direction
+    let mut kinds: Vec<((usize, Direction), Prepared)> = Vec::new();
+    for t in &spec.trains {
+        let key = (t.case, t.direction);
+        if !kinds.iter().any(|(k, _)| *k == key) {
+            kinds.push((key, prepare(&spec.cases[t.case], t.direction, dt)?));
+        }
+    }
+    let kind_of: Vec<usize> = spec.trains.iter().map(|t| kinds.iter().position(|(k, _)| *k == (t.case, t.direction)).unwrap_or(0)).collect();
+    // the grid: from the first departure, every dt; each departure on it
+    let start = spec.trains.iter().map(|t| t.departure_s).fold(f64::INFINITY, f64::min);
+    let mut first_step = Vec::with_capacity(spec.trains.len());
+    for (k, t) in spec.trains.iter().enumerate() {
+        let q = (t.departure_s - start) / dt;
+        if (q - q.round()).abs() > 1e-6 {
+            issues.push(SpecIssue::new("network run", format!("trains[{k}].departure_s"), format!("{} s is not on the {dt} s grid of the run (from {start} s)", t.departure_s)));
+        }
+        first_step.push(q.round() as usize);
+    }
+    if !issues.is_empty() {
+        return Err(Error::Spec(issues));
+    }
+    let steps_of: Vec<usize> = kind_of.iter().map(|&k| kinds[k].1.traj.steps()).collect();
+    let n_steps = first_step.iter().zip(&steps_of).map(|(a, b)| a + b).max().unwrap_or(0);
+    let mut runners: Vec<Runner> = Vec::with_capacity(spec.trains.len());
+    for &k in &kind_of {
+        let p = &kinds[k].1;
+        runners.push(Runner::new(&p.model, &p.traj, false)?);
+    }
+
+    let n_subs = net.substations.len();
+    let mut subs = vec![SubAcc { power_w: Vec::with_capacity(n_steps), ..Default::default() }; n_subs];
+    let mut trains = vec![TrainAcc { v_min: f64::INFINITY, v_max: f64::NEG_INFINITY, ..Default::default() }; spec.trains.len()];
+    let (mut cond_j, mut contact_j, mut rail_j) = (0.0, 0.0, 0.0);
+    let (mut regen_j, mut regen_used_j) = (0.0, 0.0);
+    let (mut v_min, mut v_max) = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut solves = 0usize;
+    let mut ncols = Columns::default();
+    let mut tcols = Columns::default();
+    if spec.record {
+        for name in ["time_s", "trains_on_line", "power_substations_kw", "power_trains_kw", "losses_conductors_kw", "losses_substations_kw", "voltage_min_v", "voltage_max_v"] {
+            ncols.add(name, 0);
+        }
+        for s in &net.substations {
+            ncols.add(format!("power_{}_kw", s.name), 0);
+        }
+        for name in ["time_s", "train", "position_km", "speed_kmh", "power_kw", "accepted_kw", "voltage_v", "state"] {
+            tcols.add(name, 0);
+        }
+    }
+
+    let mut active: Vec<usize> = Vec::new();
+    let mut loads: Vec<Load> = Vec::new();
+    let mut offered: Vec<f64> = Vec::new();
+    for step in 0..n_steps {
+        if step % 600 == 0 {
+            progress(step, n_steps);
+        }
+        active.clear();
+        loads.clear();
+        offered.clear();
+        for (k, r) in runners.iter_mut().enumerate() {
+            if step < first_step[k] || step >= first_step[k] + steps_of[k] {
+                continue;
+            }
+            let i = step - first_step[k];
+            let p = &kinds[kind_of[k]].1;
+            let power = r.solve(i, f64::INFINITY)?;
+            let s_mid = 0.5 * (p.traj.position_m[i] + p.traj.position_m[i + 1]);
+            active.push(k);
+            offered.push(power);
+            loads.push(Load { track: tracks[k], x_m: (p.start_km * 1e3) + p.sign * s_mid, power_w: power });
+        }
+        let t = start + step as f64 * dt;
+        let mut flow: Flow = net.solve(&loads).map_err(|e| at_time(e, t))?;
+        solves += 1;
+        // a train held at the maximum voltage solves its step again with what the line takes
+        // back as its receptivity; where its chain then feeds back less (its rheostat full, say),
+        // the line is solved again with what it now feeds back
+        for _ in 0..MAX_RESOLVES {
+            let mut changed = false;
+            for (j, &k) in active.iter().enumerate() {
+                let lr = &flow.loads[j];
+                if lr.state != LoadState::Curtailed {
+                    continue;
+                }
+                let i = step - first_step[k];
+                let p_new = runners[k].solve(i, (-lr.accepted_w).max(0.0))?;
+                if (p_new - lr.accepted_w).abs() > 1e-9 * offered[j].abs() + 1e-6 {
+                    loads[j].power_w = p_new;
+                    changed = true;
+                }
+            }
+            if !changed {
+                break;
+            }
+            flow = net.solve(&loads).map_err(|e| at_time(e, t))?;
+            solves += 1;
+        }
+        for &k in &active {
+            runners[k].commit();
+        }
+        // book the step
+        let (mut drawn, mut fed) = (0.0, 0.0);
+        for (j, &k) in active.iter().enumerate() {
+            let lr = &flow.loads[j];
+            let a = &mut trains[k];
+            a.net_j += lr.accepted_w * dt;
+            if lr.accepted_w < 0.0 {
+                a.regen_j += -lr.accepted_w * dt;
+                fed += -lr.accepted_w;
+            } else {
+                drawn += lr.accepted_w;
+            }
+            if lr.state == LoadState::Curtailed {
+                a.curtailed_j += (lr.accepted_w - offered[j]) * dt;
+            }
+            if lr.state == LoadState::LowVoltage {
+                a.low_s += dt;
+                a.shortfall_j += (offered[j] - lr.accepted_w) * dt;
+            }
+            a.v_min = a.v_min.min(lr.voltage_v);
+            a.v_max = a.v_max.max(lr.voltage_v);
+            v_min = v_min.min(lr.voltage_v);
+            v_max = v_max.max(lr.voltage_v);
+        }
+        let mut back_dc = 0.0;
+        for (a, (s, r)) in subs.iter_mut().zip(net.substations.iter().zip(&flow.substations)) {
+            a.grid_j += r.grid_power_w * dt;
+            a.abs_j += r.grid_power_w.abs() * dt;
+            a.fed_back_j += (-r.grid_power_w).max(0.0) * dt;
+            a.loss_j += r.loss_w * dt;
+            a.i2s += r.current_a * r.current_a * dt;
+            a.peak_w = a.peak_w.max(r.grid_power_w);
+            a.peak_i = a.peak_i.max(r.current_a.abs());
+            a.power_w.push(r.grid_power_w);
+            back_dc += (-r.power_w).max(0.0);
+            if s.in_service {
+                v_min = v_min.min(r.voltage_v);
+                v_max = v_max.max(r.voltage_v);
+            }
+        }
+        regen_j += fed * dt;
+        regen_used_j += (fed - back_dc).max(0.0).min(drawn) * dt;
+        cond_j += flow.conductor_loss_w() * dt;
+        contact_j += flow.contact_loss_w * dt;
+        rail_j += flow.rail_loss_w * dt;
+        if spec.record {
+            let subs_w: f64 = flow.substations.iter().map(|s| s.grid_power_w).sum();
+            let trains_w: f64 = flow.loads.iter().map(|l| l.accepted_w).sum();
+            let sub_loss: f64 = flow.substations.iter().map(|s| s.loss_w).sum();
+            let (lo, hi) = flow.loads.iter().fold((f64::NAN, f64::NAN), |(lo, hi), l| (lo.min(l.voltage_v), hi.max(l.voltage_v)));
+            let row = [t, active.len() as f64, subs_w / 1e3, trains_w / 1e3, flow.conductor_loss_w() / 1e3, sub_loss / 1e3, lo, hi];
+            for (c, v) in ncols.data.iter_mut().zip(row.iter().copied().chain(flow.substations.iter().map(|s| s.grid_power_w / 1e3))) {
+                c.push(v);
+            }
+            for (j, &k) in active.iter().enumerate() {
+                let lr = &flow.loads[j];
+                let i = step - first_step[k];
+                let p = &kinds[kind_of[k]].1;
+                let state = match lr.state {
+                    LoadState::Free => 0.0,
+                    LoadState::Curtailed => 1.0,
+                    LoadState::LowVoltage => 2.0,
+                };
+                let v_kmh = 0.5 * (p.traj.speed_mps[i] + p.traj.speed_mps[i + 1]) * 3.6;
+                let row = [t, k as f64, loads[j].x_m / 1e3, v_kmh, offered[j] / 1e3, lr.accepted_w / 1e3, lr.voltage_v, state];
+                for (c, v) in tcols.data.iter_mut().zip(row) {
+                    c.push(v);
+                }
+            }
+        }
+    }
+    progress(n_steps, n_steps);
+
+    let window = ((900.0 / dt).round() as usize).max(1);
+    let substations_out: Vec<SubstationOut> = net
+        .substations
+        .iter()
+        .zip(&subs)
+        .map(|(s, a)| SubstationOut {
+            name: s.name.clone(),
+            position_km: s.x_m / 1e3,
+            in_service: s.in_service,
+            energy_kwh: a.grid_j / 3.6e6,
+            energy_fed_back_kwh: a.fed_back_j / 3.6e6,
+            losses_kwh: a.loss_j / 3.6e6,
+            peak_power_kw: a.peak_w / 1e3,
+            peak_power_15min_kw: peak_mean(&a.power_w, window) / 1e3,
+            rms_current_a: if n_steps > 0 { (a.i2s / (n_steps as f64 * dt)).sqrt() } else { 0.0 },
+            peak_current_a: a.peak_i,
+        })
+        .collect();
+    let mut warnings: Vec<String> = Vec::new();
+    for (_, p) in &kinds {
+        for w in &p.warnings {
+            if !warnings.contains(w) {
+                warnings.push(w.clone());
+            }
+        }
+    }
+    let mut trains_out = Vec::with_capacity(spec.trains.len());
+    for (k, r) in runners.into_iter().enumerate() {
+        let Results { summary, .. } = r.finish();
+        let a = &trains[k];
+        let t = &spec.trains[k];
+        if a.low_s > 0.0 {
+            warnings.push(format!(
+                "train {}: {:.0} s below the low-voltage threshold ({:.0} V), {:.2} kWh it could not draw; its slowing is not modelled yet",
+                t.id,
+                a.low_s,
+                net.threshold_v,
+                a.shortfall_j / 3.6e6
+            ));
+        }
+        trains_out.push(TrainOut {
+            id: t.id.clone(),
+            train: summary.train.clone(),
+            track: t.track.clone(),
+            direction: t.direction,
+            departure_s: t.departure_s,
+            arrival_s: t.departure_s + steps_of[k] as f64 * dt,
+            energy_pantograph_net_kwh: a.net_j / 3.6e6,
+            energy_regenerated_kwh: a.regen_j / 3.6e6,
+            curtailed_kwh: a.curtailed_j / 3.6e6,
+            voltage_min_v: a.v_min,
+            voltage_max_v: a.v_max,
+            low_voltage_s: a.low_s,
+            low_voltage_shortfall_kwh: a.shortfall_j / 3.6e6,
+            delayed_s: None,
+            summary,
+        });
+    }
+    let grid_j: f64 = subs.iter().map(|a| a.grid_j).sum();
+    let sub_loss_j: f64 = subs.iter().map(|a| a.loss_j).sum();
+    let trains_j: f64 = trains.iter().map(|a| a.net_j).sum();
+    // what passed through: the substations' energy both ways, the trains' both ways
+    let throughput = subs.iter().map(|a| a.abs_j).sum::<f64>() + trains.iter().map(|a| a.net_j + 2.0 * a.regen_j).sum::<f64>() + 1.0;
+    let summary = NetworkSummary {
+        network: net.name.clone(),
+        trains_count: spec.trains.len(),
+        start_s: start,
+        end_s: start + n_steps as f64 * dt,
+        time_step_s: dt,
+        steps: n_steps,
+        network_solves: solves,
+        energy_substations_kwh: grid_j / 3.6e6,
+        energy_substations_fed_back_kwh: subs.iter().map(|a| a.fed_back_j).sum::<f64>() / 3.6e6,
+        energy_trains_pantograph_net_kwh: trains_j / 3.6e6,
+        energy_conductor_losses_kwh: cond_j / 3.6e6,
+        energy_contact_losses_kwh: contact_j / 3.6e6,
+        energy_rail_losses_kwh: rail_j / 3.6e6,
+        energy_substation_losses_kwh: sub_loss_j / 3.6e6,
+        energy_regenerated_kwh: regen_j / 3.6e6,
+        energy_regenerated_used_by_trains_kwh: regen_used_j / 3.6e6,
+        energy_regeneration_curtailed_kwh: trains.iter().map(|a| a.curtailed_j).sum::<f64>() / 3.6e6,
+        energy_low_voltage_shortfall_kwh: trains.iter().map(|a| a.shortfall_j).sum::<f64>() / 3.6e6,
+        network_balance_residual: (grid_j - trains_j - cond_j - sub_loss_j).abs() / throughput,
+        voltage_min_v: v_min,
+        voltage_max_v: v_max,
+        substations: substations_out,
+        trains: trains_out,
+        warnings,
+    };
+    Ok(NetworkResults { summary, network: ncols, trains: tcols })
+}
+
+fn at_time(e: Error, t: f64) -> Error {
+    match e {
+        Error::Simulation(m) => Error::Simulation(format!("at t = {t} s: {m}")),
+        other => other,
+    }
+}
+
+/// The highest mean of `window` consecutive values (of all of them when fewer).
+fn peak_mean(values: &[f64], window: usize) -> f64 {
+    if values.is_empty() {
+        return 0.0;
+    }
+    let w = window.min(values.len());
+    let mut sum: f64 = values[..w].iter().sum();
+    let mut best = sum;
+    for i in w..values.len() {
+        sum += values[i] - values[i - w];
+        best = best.max(sum);
+    }
+    best / w as f64
+}
