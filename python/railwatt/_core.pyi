@@ -1,6 +1,6 @@
 """The Rust core (railwatt-core through thin PyO3 bindings): JSON text and float64 bytes in and out."""
 
-from typing import Optional
+from typing import Callable, Optional
 
 __all__ = [
     "SimulationError",
@@ -8,6 +8,8 @@ __all__ = [
     "__version__",
     "batch",
     "indicator_names",
+    "load_flow",
+    "network_run",
     "option_schemas",
     "override_target",
     "plan_case",
@@ -43,6 +45,12 @@ def validate(kind: str, json: str, train: Optional[str] = None) -> list[tuple[st
 
 def load_flow(network: str, injections: list[tuple[str, float, float]]) -> str:
     """load_flow(network_json, [(track, position_km, power_kw)]) -> JSON text of the snapshot"""
+
+def network_run(
+    spec: str, progress: Optional[Callable[[int, int], object]] = None
+) -> tuple[str, tuple[list[str], bytes], tuple[list[str], bytes]]:
+    """network_run(spec_json, progress=None) -> (summary_json, network_table, trains_table); the
+    progress callable gets (steps done, steps in all) now and then."""
 
 def option_schemas() -> str:
     """The JSON schemas of the simulation options (``options``) and of the planner options (``plan_options``)."""

@@ -6,7 +6,7 @@ mod common;
 use common::*;
 use proptest::prelude::*;
 use railwatt_core::network::{run_network, NetworkResults, NetworkRunSpec};
-use railwatt_core::spec::{Smoothing, SimulationOptions};
+use railwatt_core::spec::{SimulationOptions, Smoothing};
 use railwatt_core::{CaseSpec, Model, Trajectory};
 use serde_json::{json, Value};
 
@@ -100,7 +100,12 @@ fn on_a_stiff_network_each_train_runs_as_it_does_alone() {
     }
     // a stiff network loses next to nothing: below 0.1 per mille of what the trains drew
     let drawn: f64 = s.trains.iter().map(|t| t.summary.energy_pantograph_consumed_kwh).sum();
-    assert!(s.energy_conductor_losses_kwh + s.energy_substation_losses_kwh < 1e-4 * drawn, "{} {}", s.energy_conductor_losses_kwh, s.energy_substation_losses_kwh);
+    assert!(
+        s.energy_conductor_losses_kwh + s.energy_substation_losses_kwh < 1e-4 * drawn,
+        "{} {}",
+        s.energy_conductor_losses_kwh,
+        s.energy_substation_losses_kwh
+    );
 }
 
 #[test]

@@ -284,6 +284,25 @@ fn load_flow(py: Python<'_>, network: &str, injections: Vec<(String, f64, f64)>)
     serde_json::to_string(&snap).map_err(|e| to_py(Error::Simulation(e.to_string())))
 }
 
+/// network_run(spec_json, progress=None) -> (summary_json, network_table, trains_table); the
+/// progress callable gets (steps done, steps in all) now and then.
+#[pyfunction]
+#[pyo3(signature = (spec, progress=None))]
+fn network_run<'py>(py: Python<'py>, spec: &str, progress: Option<PyObject>) -> PyResult<(String, Table<'py>, Table<'py>)> {
+    let spec: railwatt_core::network::NetworkRunSpec = railwatt_core::spec::from_json("network run", spec).map_err(to_py)?;
+    let report = |done: usize, all: usize| {
+        if let Some(cb) = &progress {
+            Python::with_gil(|py| {
+                // a failing progress callable must not stop the run
+                let _ = cb.call1(py, (done, all));
+            });
+        }
+    };
+    let out = py.allow_threads(|| railwatt_core::network::run_network(&spec, &report)).map_err(to_py)?;
+    let summary = json(&out.summary)?;
+    Ok((summary, block(py, out.network.names, &out.network.data)?, block(py, out.trains.names, &out.trains.data)?))
+}
+
 /// validate(kind, json, train_json=None) -> [(document, path, message)]
 #[pyfunction]
 #[pyo3(signature = (kind, json, train=None))]
@@ -302,6 +321,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(validate, m)?)?;
     m.add_function(wrap_pyfunction!(batch, m)?)?;
     m.add_function(wrap_pyfunction!(load_flow, m)?)?;
+    m.add_function(wrap_pyfunction!(network_run, m)?)?;
     m.add("SpecError", m.py().get_type::<SpecError>())?;
     m.add("SimulationError", m.py().get_type::<SimulationError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -19,6 +19,7 @@ KINDS = {
     "tracks": (".csv", ".xlsx", ".yaml", ".yml"),
     "scenarios": (".yaml", ".yml", ".json", ".xlsx"),
     "networks": (".yaml", ".yml", ".json"),
+    "network_scenarios": (".yaml", ".yml", ".json"),
 }
 ENTRY_POINT_GROUP = "railwatt.library"
 
@@ -53,6 +54,7 @@ DEFAULT_TRAIN = "regional_emu_15kv"
 DEFAULT_PROFILE = "regional_140_example"
 DEFAULT_TRACK = "regional_140"
 DEFAULT_NETWORK = "yizhuang_metro_dc"
+DEFAULT_NETWORK_SCENARIO = "yizhuang_peak"
 
 
 def items(kind: str) -> dict[str, Path]:

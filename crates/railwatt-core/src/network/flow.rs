@@ -85,6 +85,18 @@ impl Substation {
     }
 }
 
+/// How a Newton search ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Outcome {
+    Converged,
+    Failed,
+    /// A free train feeding back went well above the maximum voltage.
+    Overvoltage,
+}
+
+/// A free regenerating train this far above the maximum voltage stops the search (it is held).
+const OVERVOLTAGE: f64 = 1.05;
+
 /// A train (or any constant-power load) at a point of a track: `power_w` > 0 drawn, < 0 fed back.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Load {
@@ -210,6 +222,7 @@ impl Network {
         let mut x = c.flat_start(self, loads);
         let mut iterations = 0;
         let mut seen: Vec<Vec<bool>> = Vec::new();
+        let mut tried_all = false;
         let no_solution = || {
             Error::Simulation(format!(
                 "the load flow of the network '{}' found no solution for these loads ({:.0} kW drawn in all): more than it can carry, or too near its limit",
@@ -218,23 +231,41 @@ impl Network {
             ))
         };
         for _ in 0..MAX_STATE_ROUNDS {
-            let solved = c.newton(self, loads, &curtailed, &mut x, &mut iterations);
-            if seen.contains(&curtailed) {
-                // back in states already solved or tried
-                return Err(no_solution());
-            }
-            seen.push(curtailed.clone());
-            if !solved {
-                // no solution in these states: regeneration that nothing takes is held at the
-                // maximum voltage
-                let mut changed = false;
+            let outcome = c.newton(self, loads, &curtailed, &mut x, &mut iterations);
+            let all_fed_back_held = |cur: &mut Vec<bool>| {
                 for (k, l) in loads.iter().enumerate() {
-                    if l.power_w < 0.0 && !curtailed[k] {
-                        curtailed[k] = true;
-                        changed = true;
+                    if l.power_w < 0.0 {
+                        cur[k] = true;
                     }
                 }
-                if !changed {
+            };
+            if seen.contains(&curtailed) {
+                // back in states already solved or tried: last, from every train that feeds back
+                // held at the maximum voltage (releasing them one by one from there)
+                if tried_all {
+                    return Err(no_solution());
+                }
+                tried_all = true;
+                all_fed_back_held(&mut curtailed);
+                x = c.flat_start(self, loads);
+                continue;
+            }
+            if outcome != Outcome::Overvoltage {
+                seen.push(curtailed.clone());
+            }
+            if outcome != Outcome::Converged {
+                // regeneration that nothing takes is held at the maximum voltage: the trains
+                // above it where the search stopped, else every one that feeds back
+                let before = curtailed.clone();
+                let over: Vec<usize> = (0..loads.len()).filter(|&k| loads[k].power_w < 0.0 && !curtailed[k] && c.load_voltage(k, &x) > self.max_v).collect();
+                if over.is_empty() {
+                    all_fed_back_held(&mut curtailed);
+                } else {
+                    for k in over {
+                        curtailed[k] = true;
+                    }
+                }
+                if curtailed == before {
                     return Err(no_solution());
                 }
                 x = c.flat_start(self, loads);
@@ -488,10 +519,11 @@ impl Circuit {
 
     /// Newton's method in the given states, from `x` (overwritten by the solution); `false` when
     /// it does not converge even by continuation in the load.
-    fn newton(&self, net: &Network, loads: &[Load], curtailed: &[bool], x: &mut Vec<f64>, iterations: &mut usize) -> bool {
+    fn newton(&self, net: &Network, loads: &[Load], curtailed: &[bool], x: &mut Vec<f64>, iterations: &mut usize) -> Outcome {
         let start = x.clone();
-        if self.newton_at(net, loads, curtailed, 1.0, x, iterations) {
-            return true;
+        match self.newton_at(net, loads, curtailed, 1.0, x, iterations) {
+            Outcome::Failed => {}
+            done => return done,
         }
         // continuation: from no load up to the full load, in steps that shrink where one fails
         *x = start;
@@ -502,18 +534,25 @@ impl Circuit {
         while lambda < 1.0 {
             let target = (lambda + step).min(1.0);
             let mut trial = x.clone();
-            if self.newton_at(net, loads, curtailed, target, &mut trial, iterations) {
-                *x = trial;
-                lambda = target;
-                step *= 2.0;
-            } else {
-                step *= 0.5;
-                if step < 1e-4 {
-                    return false;
+            match self.newton_at(net, loads, curtailed, target, &mut trial, iterations) {
+                Outcome::Converged => {
+                    *x = trial;
+                    lambda = target;
+                    step *= 2.0;
+                }
+                Outcome::Overvoltage => {
+                    *x = trial;
+                    return Outcome::Overvoltage;
+                }
+                Outcome::Failed => {
+                    step *= 0.5;
+                    if step < 1e-4 {
+                        return Outcome::Failed;
+                    }
                 }
             }
         }
-        true
+        Outcome::Converged
     }
 
     /// Newton's method at load scale `lambda`. Each step takes the Jacobian at `x`, damped until
@@ -521,7 +560,7 @@ impl Circuit {
     /// its slope is zero, and if every one that could hold the line is there, the step cannot
     /// see them: then a step is tried as if each conducted (the residual stays exact).
     #[allow(clippy::too_many_arguments)]
-    fn newton_at(&self, net: &Network, loads: &[Load], curtailed: &[bool], lambda: f64, x: &mut [f64], iterations: &mut usize) -> bool {
+    fn newton_at(&self, net: &Network, loads: &[Load], curtailed: &[bool], lambda: f64, x: &mut [f64], iterations: &mut usize) -> Outcome {
         let n = self.n;
         let mut f = vec![0.0; n];
         let mut trial = vec![0.0; n];
@@ -530,22 +569,26 @@ impl Circuit {
         let mut jac = Band::new(n, self.kl, self.ku);
         let scale_i = loads.iter().map(|l| l.power_w.abs()).sum::<f64>() / net.nominal_v + 1.0;
         let norm = |f: &[f64]| f.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        // the merit a step must lower: the sum of squares (Newton's direction descends on it)
+        let merit = |f: &[f64]| f.iter().map(|v| v * v).sum::<f64>();
         // the aim, near the rounding of the currents' sums; where rounding stops the descent (very
         // short or stiff conductors: a voltage's last bit times their conductance), what is still
         // taken as converged
         let noise = 8.0 * f64::EPSILON * net.max_v * self.branches.iter().fold(0.0f64, |m, b| m.max(b.2));
         let (aim, enough) = ((1e-12 * scale_i).max(noise), (1e-9 * scale_i).max(10.0 * noise));
         self.residual(net, loads, curtailed, lambda, x, &mut f, None, false);
-        let mut r = norm(&f);
+        let (mut r, mut m) = (norm(&f), merit(&f));
+        let beyond = |x: &[f64]| loads.iter().enumerate().any(|(k, l)| l.power_w < 0.0 && !curtailed[k] && self.load_voltage(k, x) > OVERVOLTAGE * net.max_v);
         for _ in 0..MAX_NEWTON {
             if !r.is_finite() {
-                return false;
+                return Outcome::Failed;
             }
             if r <= aim {
-                return true;
+                return Outcome::Converged;
             }
             *iterations += 1;
             let mut improved = false;
+            let mut bounded = false;
             for conducting in [false, true] {
                 self.residual(net, loads, curtailed, lambda, x, &mut f, Some(&mut jac), conducting);
                 dx.iter_mut().zip(&f).for_each(|(d, v)| *d = -v);
@@ -558,12 +601,21 @@ impl Circuit {
                     for i in 0..n {
                         trial[i] = x[i] + t * dx[i];
                     }
+                    // a free train feeding back is never above the maximum voltage in the answer
+                    // (it is held there): steps that take one well above it are cut short, so
+                    // that the search does not follow the constant-power law out to where the
+                    // currents vanish (an infinite voltage, which nothing else holds)
+                    if beyond(&trial) {
+                        bounded = true;
+                        t *= 0.5;
+                        continue;
+                    }
                     self.residual(net, loads, curtailed, lambda, &trial, &mut trial_f, None, false);
-                    let rt = norm(&trial_f);
-                    if rt < r {
+                    let mt = merit(&trial_f);
+                    if mt < m {
                         x.copy_from_slice(&trial);
                         f.copy_from_slice(&trial_f);
-                        r = rt;
+                        (r, m) = (norm(&f), mt);
                         improved = true;
                         break;
                     }
@@ -574,10 +626,20 @@ impl Circuit {
                 }
             }
             if !improved {
-                return r <= enough;
+                return if r <= enough {
+                    Outcome::Converged
+                } else if bounded {
+                    Outcome::Overvoltage
+                } else {
+                    Outcome::Failed
+                };
             }
         }
-        r <= enough
+        if r <= enough {
+            Outcome::Converged
+        } else {
+            Outcome::Failed
+        }
     }
 
     /// The results at the solution.

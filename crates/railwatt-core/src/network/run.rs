@@ -160,6 +160,8 @@ pub struct NetworkSummary {
     pub time_step_s: f64,
     pub steps: usize,
     pub network_solves: usize,
+    /// Newton iterations over all the solves.
+    pub newton_iterations: usize,
     /// From the grid into all substations, net of what reversible ones fed back.
     pub energy_substations_kwh: f64,
     pub energy_substations_fed_back_kwh: f64,
@@ -238,7 +240,11 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
             Some(i) => tracks.push(i),
             None => {
                 let names: Vec<&str> = net_spec.tracks.iter().map(|t| t.name.as_str()).collect();
-                issues.push(SpecIssue::new("network run", format!("{p}.track"), format!("no track '{}' in the network (its tracks: {})", t.track, names.join(", "))));
+                issues.push(SpecIssue::new(
+                    "network run",
+                    format!("{p}.track"),
+                    format!("no track '{}' in the network (its tracks: {})", t.track, names.join(", ")),
+                ));
             }
         }
         if t.case >= spec.cases.len() {
@@ -269,7 +275,11 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
     for (k, t) in spec.trains.iter().enumerate() {
         let q = (t.departure_s - start) / dt;
         if (q - q.round()).abs() > 1e-6 {
-            issues.push(SpecIssue::new("network run", format!("trains[{k}].departure_s"), format!("{} s is not on the {dt} s grid of the run (from {start} s)", t.departure_s)));
+            issues.push(SpecIssue::new(
+                "network run",
+                format!("trains[{k}].departure_s"),
+                format!("{} s is not on the {dt} s grid of the run (from {start} s)", t.departure_s),
+            ));
         }
         first_step.push(q.round() as usize);
     }
@@ -290,11 +300,20 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
     let (mut cond_j, mut contact_j, mut rail_j) = (0.0, 0.0, 0.0);
     let (mut regen_j, mut regen_used_j) = (0.0, 0.0);
     let (mut v_min, mut v_max) = (f64::INFINITY, f64::NEG_INFINITY);
-    let mut solves = 0usize;
+    let (mut solves, mut iterations) = (0usize, 0usize);
     let mut ncols = Columns::default();
     let mut tcols = Columns::default();
     if spec.record {
-        for name in ["time_s", "trains_on_line", "power_substations_kw", "power_trains_kw", "losses_conductors_kw", "losses_substations_kw", "voltage_min_v", "voltage_max_v"] {
+        for name in [
+            "time_s",
+            "trains_on_line",
+            "power_substations_kw",
+            "power_trains_kw",
+            "losses_conductors_kw",
+            "losses_substations_kw",
+            "voltage_min_v",
+            "voltage_max_v",
+        ] {
             ncols.add(name, 0);
         }
         for s in &net.substations {
@@ -330,6 +349,7 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
         let t = start + step as f64 * dt;
         let mut flow: Flow = net.solve(&loads).map_err(|e| at_time(e, t))?;
         solves += 1;
+        iterations += flow.newton_iterations;
         // a train held at the maximum voltage solves its step again with what the line takes
         // back as its receptivity; where its chain then feeds back less (its rheostat full, say),
         // the line is solved again with what it now feeds back
@@ -352,6 +372,7 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
             }
             flow = net.solve(&loads).map_err(|e| at_time(e, t))?;
             solves += 1;
+            iterations += flow.newton_iterations;
         }
         for &k in &active {
             runners[k].commit();
@@ -500,6 +521,7 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
         time_step_s: dt,
         steps: n_steps,
         network_solves: solves,
+        newton_iterations: iterations,
         energy_substations_kwh: grid_j / 3.6e6,
         energy_substations_fed_back_kwh: subs.iter().map(|a| a.fed_back_j).sum::<f64>() / 3.6e6,
         energy_trains_pantograph_net_kwh: trains_j / 3.6e6,

@@ -520,7 +520,12 @@ fn push_sample(p: &mut ProfileSpec, t: f64, v: f64, st: &Step, s: f64) {
     p.time_s.push(t);
     p.speed_mps.push(v);
     let radius = st.profile_radius();
-    for (col, x) in [(&mut p.position_m, s), (&mut p.gradient_permille, st.gradient_permille), (&mut p.curve_radius_m, radius), (&mut p.receptivity_kw, st.receptivity_w * 1e-3)] {
+    for (col, x) in [
+        (&mut p.position_m, s),
+        (&mut p.gradient_permille, st.gradient_permille),
+        (&mut p.curve_radius_m, radius),
+        (&mut p.receptivity_kw, st.receptivity_w * 1e-3),
+    ] {
         if let Some(c) = col.as_mut() {
             c.push(x);
         }
