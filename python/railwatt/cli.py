@@ -397,6 +397,52 @@ def _cmd_sweep(a: argparse.Namespace) -> int:
     return 0 if errors == 0 else 1
 
 
+def _cmd_network_run(a: argparse.Namespace) -> int:
+    from . import network
+    from .report.network import NETWORK_FORMATS, headline_rows, write_network_outputs
+
+    say = _progress(a.json)
+    formats = [f.strip() for f in a.format.split(",")] if a.format else list(NETWORK_FORMATS)
+    unknown = [f for f in formats if f not in NETWORK_FORMATS]
+    if unknown:
+        raise SpecError([("--format", unknown[0], f"unknown format (use {', '.join(NETWORK_FORMATS)})")])
+    scen = network.load_network_scenario(a.scenario)
+    say(f"network scenario {scen.source}: {len(scen.trains)} trains on {scen.network.source}")
+    shown = [-1]
+
+    def progress(done: int, total: int) -> None:
+        tenth = 10 * done // max(total, 1)
+        if tenth > shown[0]:
+            shown[0] = tenth
+            say(f"network run: {done} of {total} steps")
+
+    res = network.run(scen, timeseries=bool(a.out), progress=progress)
+    if a.out:
+        files = write_network_outputs(a.out, formats, res, progress=say)
+        say(f"wrote {len(files)} files to {a.out}")
+    s = res.summary
+    if a.json:
+        print(json.dumps(s, indent=2))
+        return 0
+    print(f"railwatt network run of {scen.name}: {s['trains_count']} trains on {s['network']}")
+    print(f"  {s['steps']} steps of {s['time_step_s']:g} s from {s['start_s']:.0f} s to {s['end_s']:.0f} s")
+    print("")
+    for _, label, value, unit in headline_rows(s):
+        print(f"  {label:<40} {value:12.4g} {unit}")
+    print("")
+    print(f"  {'substation':<22} {'kWh':>10} {'peak kW':>10} {'15 min kW':>10} {'rms A':>8}")
+    for sub in s["substations"]:
+        print(
+            f"  {sub['name']:<22} {sub['energy_kwh']:10.1f} {sub['peak_power_kw']:10.1f}"
+            f" {sub['peak_power_15min_kw']:10.1f} {sub['rms_current_a']:8.0f}"
+        )
+    for w in s["warnings"][:10]:
+        print(f"  warning: {w}")
+    if len(s["warnings"]) > 10:
+        print(f"  ... and {len(s['warnings']) - 10} more warnings (see --json)")
+    return 0
+
+
 def _cmd_network_load_flow(a: argparse.Namespace) -> int:
     from . import network
 
@@ -543,8 +589,14 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--chunk", type=int, help="variants per task (default 32)")
     sw.add_argument("--force", action="store_true", help=f"run more than {MAX_VARIANTS:,} variants")
     sw.set_defaults(func=_cmd_sweep)
-    nw = sub.add_parser("network", help="many trains on one DC supply: load flow of a network")
+    nw = sub.add_parser("network", help="many trains on one DC supply: run them, or solve one snapshot")
     nsub = nw.add_subparsers(dest="action", required=True)
+    nr = nsub.add_parser("run", help="run a network scenario: every train planned and stepped with the network")
+    nr.add_argument("scenario", nargs="?", help="network scenario file or library name (default: the embedded one)")
+    nr.add_argument("--out", help="write the outputs into this folder")
+    nr.add_argument("--format", help="comma-separated: json,csv,xlsx (default: all)")
+    nr.add_argument("--json", action="store_true", help="print the network's summary as one JSON object")
+    nr.set_defaults(func=_cmd_network_run)
     lf = nsub.add_parser("load-flow", help="one snapshot of a network with constant-power injections")
     lf.add_argument("network", nargs="?", help="network file or library name (default: the embedded metro network)")
     lf.add_argument(

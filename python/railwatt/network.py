@@ -187,7 +187,11 @@ def load_network_scenario(scenario: str | Path | Mapping[str, Any] | None = None
         if not isinstance(svc, Mapping):
             issues.append((src, where, "expected a mapping"))
             continue
-        issues += [(src, f"{where}.{k}", f"unknown field (known: {', '.join(SERVICE_FIELDS)})") for k in svc if k not in SERVICE_FIELDS]
+        issues += [
+            (src, f"{where}.{k}", f"unknown field (known: {', '.join(SERVICE_FIELDS)})")
+            for k in svc
+            if k not in SERVICE_FIELDS
+        ]
         try:
             first = _seconds(svc.get("first_departure", 0), f"{where}.first_departure", src)
             headway = _seconds(svc.get("headway", 0), f"{where}.headway", src, minutes_seconds=True)
@@ -217,7 +221,11 @@ def load_network_scenario(scenario: str | Path | Mapping[str, Any] | None = None
         if not isinstance(tr, Mapping):
             issues.append((src, where, "expected a mapping"))
             continue
-        issues += [(src, f"{where}.{k}", f"unknown field (known: {', '.join(TRAIN_FIELDS)})") for k in tr if k not in TRAIN_FIELDS]
+        issues += [
+            (src, f"{where}.{k}", f"unknown field (known: {', '.join(TRAIN_FIELDS)})")
+            for k in tr
+            if k not in TRAIN_FIELDS
+        ]
         try:
             dep = _seconds(tr.get("departure", 0), f"{where}.departure", src)
             sets = _entry_overrides(tr, where, src)
@@ -267,11 +275,13 @@ class NetworkRunResult:
     scenario: NetworkScenario
 
     def substations(self) -> pd.DataFrame:
-        return pd.DataFrame(self.summary["substations"])
+        df: pd.DataFrame = pd.DataFrame(self.summary["substations"])
+        return df
 
     def train_table(self) -> pd.DataFrame:
         rows = [{k: v for k, v in t.items() if k != "summary"} for t in self.summary["trains"]]
-        return pd.DataFrame(rows)
+        df: pd.DataFrame = pd.DataFrame(rows)
+        return df
 
 
 def run(

@@ -71,7 +71,13 @@ def describe(kind: str, name: str, path: Path) -> Entry:
         doc = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
         e.description = _one_line(doc.get("description") or _first_comment(path))
         e.source = _one_line(doc.get("source", ""))
-        e.figures = {"trains": _train, "topologies": _topology, "scenarios": _scenario, "networks": _network, "network_scenarios": _network_scenario}[kind](doc)
+        e.figures = {
+            "trains": _train,
+            "topologies": _topology,
+            "scenarios": _scenario,
+            "networks": _network,
+            "network_scenarios": _network_scenario,
+        }[kind](doc)
     else:
         e.description, e.source = _readme_row(path)
         e.figures = _track(path) if kind == "tracks" else _profile(path) if kind == "profiles" else {}
@@ -95,9 +101,7 @@ def export(entry: Entry, folder: Path, force: bool = False) -> Path:
         "scenario": f"railwatt run {target.name}",
         "network": f"railwatt network load-flow {target.name}",
         "network scenario": f"railwatt network run {target.name}",
-    }.get(
-        entry.kind, f"--{entry.kind} {target.name}"
-    )
+    }.get(entry.kind, f"--{entry.kind} {target.name}")
     header = (
         f"# Exported from the railwatt {__version__} library ({entry.kind} {entry.name}). This copy is yours to\n"
         f"# edit; use it with {use}. Where its values come from: "

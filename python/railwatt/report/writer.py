@@ -47,10 +47,6 @@ def write_outputs(
     if unknown:
         raise SpecError([("--format", unknown[0], f"unknown format (use {', '.join(FORMATS)})")])
     check_formats(formats)
-    for left in out.glob(".railwatt-run.partial-*") if out.is_dir() else ():
-        shutil.rmtree(left, ignore_errors=True)
-    # the files are made in the staging folder, then moved into the final one
-    final, out = out, out / f".railwatt-run.partial-{os.getpid()}"
     summary = summary_table(result, plan)
     sections = section_table(result, plan)
     inputs = {
@@ -88,42 +84,61 @@ def write_outputs(
 
         write_workbook(p, result, plan, summary, sections, inputs, standard)
 
-    written = []
+    files: list[tuple[str, Callable[[str], object]]] = []
     for fmt in formats:
-        say(f"writing {fmt}")
         if fmt == "json":
-            written.append(atomic(out / "summary.json", summary_json))
+            files.append(("summary.json", summary_json))
         elif fmt == "csv":
-            written.append(atomic(out / "timeseries.csv", lambda p: result.timeseries.to_csv(p, index=False)))
-            written.append(atomic(out / "sections.csv", lambda p: sections.to_csv(p, index=False)))
+            files.append(("timeseries.csv", lambda p: result.timeseries.to_csv(p, index=False)))
+            files.append(("sections.csv", lambda p: sections.to_csv(p, index=False)))
         elif fmt == "parquet":
-            written.append(atomic(out / "timeseries.parquet", lambda p: result.timeseries.to_parquet(p, index=False)))
+            files.append(("timeseries.parquet", lambda p: result.timeseries.to_parquet(p, index=False)))
         elif fmt == "xlsx":
-            written.append(atomic(out / "results.xlsx", workbook))
+            files.append(("results.xlsx", workbook))
         elif fmt == "html":
             from .html import write_html
 
-            written.append(atomic(out / "report.html", lambda p: write_html(p, result, plan, sections)))
+            files.append(("report.html", lambda p: write_html(p, result, plan, sections)))
         elif fmt == "png":
             from .plots import write_pngs
 
-            for name, draw in write_pngs(result, plan):
-                written.append(atomic(out / name, draw))
+            files += list(write_pngs(result, plan))
+    return publish(out, files, result.inputs.sources, say)
+
+
+def publish(
+    out_dir: str | Path,
+    files: Sequence[tuple[str, Callable[[str], object]]],
+    sources: dict[str, str],
+    say: Callable[[str], None],
+) -> list[Path]:
+    """Writes each (name, writer) into a hidden staging folder inside ``out_dir``; when all are
+    complete, removes the files of the run that wrote the folder before (named by its manifest),
+    moves the new ones in and writes the manifest naming them, last."""
+    from .. import __version__
+
+    final = Path(out_dir)
+    for left in final.glob(".railwatt-run.partial-*") if final.is_dir() else ():
+        shutil.rmtree(left, ignore_errors=True)
+    stage = final / f".railwatt-run.partial-{os.getpid()}"
+    written = []
+    for name, write in files:
+        say(f"writing {Path(name).suffix.lstrip('.')} ({name})")
+        written.append(atomic(stage / name, write))
     clear_previous_run(final)
     moved = []
     for f in written:
         os.replace(f, final / f.name)
         moved.append(final / f.name)
-    written = moved
-    shutil.rmtree(out, ignore_errors=True)
+    shutil.rmtree(stage, ignore_errors=True)
     manifest = {
         "railwatt_version": __version__,
         "written_at": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
-        "inputs": result.inputs.sources,
-        "files": [{"name": f.name, "bytes": f.stat().st_size} for f in written],
+        "inputs": sources,
+        "files": [{"name": f.name, "bytes": f.stat().st_size} for f in moved],
     }
     atomic(final / MANIFEST, lambda p: Path(p).write_text(json.dumps(manifest, indent=2) + "\n"))
-    return written
+    return moved
 
 
 #: the file that names every file of the run that wrote a folder; written last

@@ -481,15 +481,6 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
         let Results { summary, .. } = r.finish();
         let a = &trains[k];
         let t = &spec.trains[k];
-        if a.low_s > 0.0 {
-            warnings.push(format!(
-                "train {}: {:.0} s below the low-voltage threshold ({:.0} V), {:.2} kWh it could not draw; its slowing is not modelled yet",
-                t.id,
-                a.low_s,
-                net.threshold_v,
-                a.shortfall_j / 3.6e6
-            ));
-        }
         trains_out.push(TrainOut {
             id: t.id.clone(),
             train: summary.train.clone(),
@@ -507,6 +498,17 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
             delayed_s: None,
             summary,
         });
+    }
+    let low: Vec<&TrainAcc> = trains.iter().filter(|a| a.low_s > 0.0).collect();
+    if !low.is_empty() {
+        warnings.push(format!(
+            "{} of {} trains ran below the low-voltage threshold ({:.0} V), {:.0} s in all, and could not draw {:.2} kWh there (trains[].low_voltage_s); their slowing is not modelled yet",
+            low.len(),
+            trains.len(),
+            net.threshold_v,
+            low.iter().map(|a| a.low_s).sum::<f64>(),
+            low.iter().map(|a| a.shortfall_j).sum::<f64>() / 3.6e6
+        ));
     }
     let grid_j: f64 = subs.iter().map(|a| a.grid_j).sum();
     let sub_loss_j: f64 = subs.iter().map(|a| a.loss_j).sum();

@@ -1,0 +1,200 @@
+"""Many trains on one network, as a user runs it: the commands, their outputs and their errors."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from railwatt import network
+
+SUMMARY_KEYS = [
+    "energy_substations_kwh",
+    "energy_substations_fed_back_kwh",
+    "energy_trains_pantograph_net_kwh",
+    "energy_conductor_losses_kwh",
+    "energy_substation_losses_kwh",
+    "energy_regenerated_kwh",
+    "energy_regenerated_used_by_trains_kwh",
+    "energy_regeneration_curtailed_kwh",
+    "network_balance_residual",
+    "voltage_min_v",
+    "voltage_max_v",
+    "substations",
+    "trains",
+]
+
+
+def railwatt(*args, cwd=None):
+    return subprocess.run(
+        [sys.executable, "-m", "railwatt", *args], capture_output=True, text=True, cwd=cwd, timeout=300
+    )
+
+
+def small(**changes):
+    """Two trains each way on the embedded metro network, every 10 minutes."""
+    doc = dict(network.load_network_scenario().document)
+    doc["services"] = [
+        {"name": "up", "train": "metro_750v", "track": "up", "direction": "forward", "headway": 600, "count": 2},
+        {
+            "name": "down",
+            "train": "metro_750v",
+            "track": "down",
+            "direction": "backward",
+            "first_departure": 300,
+            "headway": "10:00",
+            "count": 2,
+        },
+    ]
+    doc.update(changes)
+    return doc
+
+
+@pytest.fixture(scope="module")
+def small_run():
+    return network.run(small())
+
+
+def test_the_embedded_network_run_gives_the_documented_summary():
+    r = railwatt("network", "run", "--json")
+    assert r.returncode == 0, r.stderr
+    s = json.loads(r.stdout)
+    for k in SUMMARY_KEYS:
+        assert k in s, k
+    assert s["trains_count"] == 48
+    assert s["network_balance_residual"] <= 1e-9
+    for sub in s["substations"]:
+        assert {"name", "energy_kwh", "peak_power_kw", "peak_power_15min_kw", "rms_current_a"} <= set(sub)
+        assert sub["peak_power_15min_kw"] <= sub["peak_power_kw"] + 1e-9
+    for t in s["trains"]:
+        assert {"id", "energy_pantograph_net_kwh", "voltage_min_v", "curtailed_kwh", "delayed_s"} <= set(t)
+        assert t["voltage_max_v"] <= 900.0 + 1e-6
+    # the books close: substations give the trains and the losses
+    lhs = s["energy_substations_kwh"]
+    rhs = s["energy_trains_pantograph_net_kwh"] + s["energy_conductor_losses_kwh"] + s["energy_substation_losses_kwh"]
+    assert lhs == pytest.approx(rhs, rel=1e-9)
+    assert 0 <= s["energy_regenerated_used_by_trains_kwh"] <= s["energy_regenerated_kwh"] + 1e-9
+
+
+def test_trains_alone_draw_what_their_own_chains_say(small_run):
+    s = small_run.summary
+    assert len(s["trains"]) == 4
+    for t in s["trains"]:
+        own = t["summary"]
+        assert own["energy_balance_residual"] <= 1e-9
+        line = t["energy_pantograph_net_kwh"] + t["low_voltage_shortfall_kwh"]
+        assert line == pytest.approx(own["energy_pantograph_net_kwh"], rel=1e-6, abs=1e-6)
+    # both ways, the same train kind: the time series name the trains and their states
+    ts = small_run.trains
+    assert set(ts["train"].astype(str)) == {"up-01", "up-02", "down-01", "down-02"}
+    down = ts[ts["train"] == "down-01"]
+    assert down["position_km"].iloc[0] > down["position_km"].iloc[-1], "the down train runs toward km 0"
+    assert set(small_run.network.columns) >= {"time_s", "power_substations_kw", "voltage_min_v"}
+
+
+def test_an_outage_moves_the_feeding_to_the_neighbours():
+    base = network.run(small(), timeseries=False).summary
+    net = dict(network.load_network().doc)
+    net["substations"] = [dict(s) for s in net["substations"]]
+    net["substations"][4]["in_service"] = False
+    out = network.run(small(network=net), timeseries=False).summary
+    assert out["substations"][4]["energy_kwh"] == 0.0
+    assert out["energy_conductor_losses_kwh"] > base["energy_conductor_losses_kwh"]
+    assert out["voltage_min_v"] < base["voltage_min_v"]
+    assert out["network_balance_residual"] <= 1e-9
+
+
+def test_network_run_writes_its_files(tmp_path):
+    out = tmp_path / "out"
+    doc = tmp_path / "small.yaml"
+    import yaml
+
+    doc.write_text(yaml.safe_dump(small()))
+    r = railwatt("network", "run", str(doc), "--out", str(out))
+    assert r.returncode == 0, r.stderr
+    names = sorted(f.name for f in out.iterdir())
+    assert names == [
+        "manifest.json",
+        "network.xlsx",
+        "network_summary.json",
+        "network_timeseries.csv",
+        "substations.csv",
+        "trains.csv",
+        "trains_timeseries.csv",
+    ]
+    import pandas as pd
+
+    ts = pd.read_csv(out / "trains_timeseries.csv")
+    assert {"time_s", "train", "position_km", "power_kw", "accepted_kw", "voltage_v", "state"} <= set(ts.columns)
+    assert "network scenario" in r.stderr and "steps" in r.stderr, "progress is shown"
+
+
+def test_load_flow_gives_the_documented_keys():
+    r = railwatt("network", "load-flow", "--inject", "up:3.5:2000", "--inject", "down:1:-1500", "--json")
+    assert r.returncode == 0, r.stderr
+    s = json.loads(r.stdout)
+    assert s["converged"] is True
+    assert {"injections", "substations", "losses_kw"} <= set(s)
+    for i in s["injections"]:
+        assert {"track", "position_km", "power_kw", "voltage_v", "current_a", "accepted_kw"} <= set(i)
+    for sub in s["substations"]:
+        assert {"name", "voltage_v", "current_a", "power_kw"} <= set(sub)
+    # what the substations give is what the injections take and the lines lose
+    given = sum(x["power_kw"] for x in s["substations"])
+    taken = sum(i["accepted_kw"] for i in s["injections"])
+    assert given == pytest.approx(taken + s["losses_kw"], rel=1e-9)
+
+
+@pytest.mark.parametrize(
+    "args, code, words",
+    [
+        (
+            ["network", "load-flow", "--inject", "side:1:100"],
+            2,
+            "no track 'side' in the network (its tracks: up, down)",
+        ),
+        (["network", "load-flow", "--inject", "up:x:100"], 2, "expected TRACK:KM:KW"),
+        (["network", "load-flow"], 2, "give at least one injection"),
+        (["network", "load-flow", "nowhere.yaml", "--inject", "up:1:1"], 2, "no such file"),
+        (["network", "run", "--format", "pdf"], 2, "unknown format"),
+    ],
+)
+def test_bad_network_commands_say_what_is_wrong(args, code, words):
+    r = railwatt(*args)
+    assert r.returncode == code, r.stderr
+    assert words in r.stderr, r.stderr
+
+
+def test_a_bad_network_file_names_its_fields(tmp_path):
+    import yaml
+
+    net = dict(network.load_network().doc)
+    net["max_voltage_v"] = 700
+    net["tracks"] = [{"name": "up", "contact_ohm_per_km": -1, "rail_ohm_per_km": 0.01}]
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(net))
+    r = railwatt("network", "load-flow", str(path), "--inject", "up:1:100")
+    assert r.returncode == 2
+    assert f"{path}: max_voltage_v: 700 V must be above the nominal voltage 750 V" in r.stderr
+    assert f"{path}: tracks[0].contact_ohm_per_km: -1 must be greater than 0" in r.stderr
+
+
+def test_a_bad_network_scenario_names_its_fields():
+    bad = small(services=[{"name": "up", "train": "metro_750v", "track": "side", "count": 2, "headway": "soon"}])
+    with pytest.raises(Exception) as e:
+        network.run(bad)
+    assert "services[0].headway" in str(e.value) and "expected seconds or H:MM:SS" in str(e.value)
+    bad = small(services=[{"name": "up", "train": "metro_750v", "track": "side", "count": 1}])
+    with pytest.raises(Exception) as e:
+        network.run(bad)
+    assert "train up-01.track: no track 'side' in the network" in str(e.value)
+
+
+def test_a_load_beyond_the_lines_reach_is_an_error_not_a_nan():
+    r = railwatt("network", "load-flow", "--inject", "up:11:400000", "--json")
+    assert r.returncode in (0, 3), r.stderr
+    s = json.loads(r.stdout)
+    if r.returncode == 3:
+        assert s["converged"] is False and "no solution" in s["error"]
+    else:
+        assert all(i["voltage_v"] == i["voltage_v"] for i in s["injections"]), "no NaN"
