@@ -153,6 +153,24 @@ def _entry_overrides(entry: Mapping[str, Any], where: str, source: str) -> list[
     return [(str(k), v, f"{source}: {where}.set") for k, v in sets.items()]
 
 
+def _entries(
+    doc: Mapping[str, Any], key: str, fields: Sequence[str], src: str, issues: list[tuple[str, str, str]]
+) -> list[tuple[int, str, Mapping[str, Any]]]:
+    """The mappings listed under ``key`` with their index and path; the problems of their shape
+    and of unknown fields go to ``issues``."""
+    out = []
+    for i, entry in enumerate(doc.get(key) or []):
+        where = f"{key}[{i}]"
+        if not isinstance(entry, Mapping):
+            issues.append((src, where, "expected a mapping"))
+            continue
+        issues += [
+            (src, f"{where}.{k}", f"unknown field (known: {', '.join(fields)})") for k in entry if k not in fields
+        ]
+        out.append((i, where, entry))
+    return out
+
+
 def load_network_scenario(scenario: str | Path | Mapping[str, Any] | None = None) -> NetworkScenario:
     """A network scenario from a library name, a YAML/JSON file or a dict (default: the embedded
     metro peak); every problem of its fields at once."""
@@ -182,16 +200,7 @@ def load_network_scenario(scenario: str | Path | Mapping[str, Any] | None = None
             elif value is not None:
                 overrides.append((f"{sec}.{key}", value, src))
     trains: list[TrainRun] = []
-    for i, svc in enumerate(doc.get("services") or []):
-        where = f"services[{i}]"
-        if not isinstance(svc, Mapping):
-            issues.append((src, where, "expected a mapping"))
-            continue
-        issues += [
-            (src, f"{where}.{k}", f"unknown field (known: {', '.join(SERVICE_FIELDS)})")
-            for k in svc
-            if k not in SERVICE_FIELDS
-        ]
+    for i, where, svc in _entries(doc, "services", SERVICE_FIELDS, src, issues):
         try:
             first = _seconds(svc.get("first_departure", 0), f"{where}.first_departure", src)
             headway = _seconds(svc.get("headway", 0), f"{where}.headway", src, minutes_seconds=True)
@@ -216,16 +225,7 @@ def load_network_scenario(scenario: str | Path | Mapping[str, Any] | None = None
                     sets,
                 )
             )
-    for i, tr in enumerate(doc.get("trains") or []):
-        where = f"trains[{i}]"
-        if not isinstance(tr, Mapping):
-            issues.append((src, where, "expected a mapping"))
-            continue
-        issues += [
-            (src, f"{where}.{k}", f"unknown field (known: {', '.join(TRAIN_FIELDS)})")
-            for k in tr
-            if k not in TRAIN_FIELDS
-        ]
+    for i, where, tr in _entries(doc, "trains", TRAIN_FIELDS, src, issues):
         try:
             dep = _seconds(tr.get("departure", 0), f"{where}.departure", src)
             sets = _entry_overrides(tr, where, src)
