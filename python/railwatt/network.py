@@ -85,6 +85,7 @@ def load_flow(
 SCENARIO_FIELDS = (
     "name",
     "description",
+    "source",
     "network",
     "track",
     "general_inputs",

@@ -43,7 +43,15 @@ def test_library_list_and_show():
     # a table: kind, name, one-line description, source
     assert "Four-car regional EMU" in r.stdout and "TTOBench v1.5 CH_StGallen_Wil" in r.stdout
     listed = json.loads(cli("library", "list", "--json").stdout)
-    assert {e["kind"] for e in listed} == {"train", "topology", "track", "profile", "scenario"}
+    assert {e["kind"] for e in listed} == {
+        "train",
+        "topology",
+        "track",
+        "profile",
+        "scenario",
+        "network",
+        "network scenario",
+    }
     every = {(e["kind"], e["name"]): e for e in listed}
     for (kind, name), e in every.items():
         # every item says what it is and, but for the scenario, where it comes from

@@ -1,6 +1,9 @@
 # One peak hour on the yizhuang_metro line: metro trains both ways every 150 s on a 750 V DC supply.
 name: yizhuang_peak
 description: one peak hour on the yizhuang_metro line, metro_750v trains both ways every 150 s, 750 V DC
+source: >-
+  synthetic: a 150 s peak headway both ways (a common metro peak; not the real line's timetable),
+  the library's metro_750v train, yizhuang_metro line and yizhuang_metro_dc network
 network: yizhuang_metro_dc
 track: yizhuang_metro
 general_inputs:
