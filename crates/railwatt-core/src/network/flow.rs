@@ -2,21 +2,21 @@
 //!
 //! The circuit keeps the contact line and the return rail of each track apart. Its nodes are the
 //! sites along the line: a bond site (a substation or a cross-bond, where the contact lines of all
-//! tracks are joined, and so are the rails) has one contact and one rail node for every track; a
-//! train between bond sites has its own pair on its track. Between neighbouring sites each
-//! conductor is a resistance. One rail node is the reference (the rails float: only differences
-//! count).
+//! tracks are joined, and so are the rails) has one contact and one rail node, shared by the
+//! tracks; a train between bond sites has its own pair on its track. Between neighbouring sites
+//! each conductor is a resistance. One rail node is the reference (the rails float: only
+//! differences count).
 //!
 //! Unknowns are the node voltages and each train's current `J` (from the contact line through the
-//! train to the rail). A train's equation is `J U = P(U)`, with `U` its pantograph voltage and `P`
-//! its power, reduced below the low-voltage threshold; a regenerating train that would lift its
-//! voltage above `max_voltage_v` is held there instead (`U = max_voltage_v`, its fed-back power a
-//! result): the voltage-source model of Jabr & Džafić (IEEE TPWRS 33(1), 2018). A substation is
-//! a source `E` behind its internal resistance; a diode substation whose current would reverse is
-//! open; a limited one gives its largest current. Newton's method solves each set of these states
-//! (damped, with a continuation in the load if it fails from the flat start); the states are then
-//! corrected until none is violated. The unknowns are ordered along the line, so the Jacobian is
-//! banded and each solve costs time linear in the number of sites.
+//! train to the rail). A train's equation is `J = P(U) / U`, with `U` its pantograph voltage and
+//! `P` its power, reduced below the low-voltage threshold; a regenerating train that would lift
+//! its voltage above `max_voltage_v` is held there instead (`U = max_voltage_v`, its fed-back
+//! power a result): the voltage-source model of Jabr & Džafić (IEEE TPWRS 33(1), 2018). Which
+//! trains are held is an active set, corrected after each solve. A substation is a monotone
+//! characteristic: `(E - U) / R` within its limits, nothing back through a diode. Newton's method
+//! (damped, with a continuation in the load if it fails from the flat start) solves each set of
+//! held trains. The unknowns are ordered along the line, so the Jacobian is banded and each solve
+//! costs time linear in the number of sites.
 
 use super::band::Band;
 use crate::error::{Error, Issues, Result};
