@@ -399,13 +399,11 @@ def _cmd_sweep(a: argparse.Namespace) -> int:
 
 def _cmd_network_run(a: argparse.Namespace) -> int:
     from . import network
-    from .report.network import NETWORK_FORMATS, headline_rows, write_network_outputs
+    from .report.network import NETWORK_FORMATS, check_network_formats, headline_rows, write_network_outputs
 
     say = _progress(a.json)
     formats = [f.strip() for f in a.format.split(",")] if a.format else list(NETWORK_FORMATS)
-    unknown = [f for f in formats if f not in NETWORK_FORMATS]
-    if unknown:
-        raise SpecError([("--format", unknown[0], f"unknown format (use {', '.join(NETWORK_FORMATS)})")])
+    check_network_formats(formats)
     scen = network.load_network_scenario(a.scenario)
     say(f"network scenario {scen.source}: {len(scen.trains)} trains on {scen.network.source}")
     shown = [-1]

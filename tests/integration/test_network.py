@@ -190,11 +190,12 @@ def test_a_bad_network_scenario_names_its_fields():
     assert "train up-01.track: no track 'side' in the network" in str(e.value)
 
 
-def test_a_load_beyond_the_lines_reach_is_an_error_not_a_nan():
+def test_a_load_beyond_the_lines_reach_is_reduced_at_low_voltage_not_a_nan():
+    # 400 MW asked at km 11: far beyond what the line carries; the train's current limitation
+    # brings it into the band between the minimum voltage and the threshold
     r = railwatt("network", "load-flow", "--inject", "up:11:400000", "--json")
-    assert r.returncode in (0, 3), r.stderr
-    s = json.loads(r.stdout)
-    if r.returncode == 3:
-        assert s["converged"] is False and "no solution" in s["error"]
-    else:
-        assert all(i["voltage_v"] == i["voltage_v"] for i in s["injections"]), "no NaN"
+    assert r.returncode == 0, r.stderr
+    (i,) = json.loads(r.stdout)["injections"]
+    assert i["state"] == "low_voltage"
+    assert 500.0 < i["voltage_v"] < 600.0
+    assert 0.0 < i["accepted_kw"] < 400000.0

@@ -37,6 +37,13 @@ def headline_rows(summary: dict[str, Any]) -> list[tuple[str, str, Any, str]]:
     return [(k, label, summary[k], unit) for k, label, unit in HEADLINE]
 
 
+def check_network_formats(formats: Sequence[str]) -> None:
+    """Refuses a format a network run cannot write (before the run, and again when writing)."""
+    unknown = [f for f in formats if f not in NETWORK_FORMATS]
+    if unknown:
+        raise SpecError([("--format", unknown[0], f"unknown format (use {', '.join(NETWORK_FORMATS)})")])
+
+
 def write_network_outputs(
     out_dir: str | Path,
     formats: Sequence[str],
@@ -45,9 +52,7 @@ def write_network_outputs(
 ) -> list[Path]:
     """Writes the requested formats (``json``, ``csv``, ``xlsx``) into ``out_dir`` as ``run``
     does: staged, then moved in whole with a manifest."""
-    unknown = [f for f in formats if f not in NETWORK_FORMATS]
-    if unknown:
-        raise SpecError([("--format", unknown[0], f"unknown format (use {', '.join(NETWORK_FORMATS)})")])
+    check_network_formats(formats)
     say = progress or (lambda msg: None)
     subs, trains = result.substations(), result.train_table()
     files: list[tuple[str, Callable[[str], object]]] = []

@@ -297,7 +297,7 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
     let n_subs = net.substations.len();
     let mut subs = vec![SubAcc { power_w: Vec::with_capacity(n_steps), ..Default::default() }; n_subs];
     let mut trains = vec![TrainAcc { v_min: f64::INFINITY, v_max: f64::NEG_INFINITY, ..Default::default() }; spec.trains.len()];
-    let (mut cond_j, mut contact_j, mut rail_j) = (0.0, 0.0, 0.0);
+    let (mut contact_j, mut rail_j) = (0.0, 0.0);
     let (mut regen_j, mut regen_used_j) = (0.0, 0.0);
     let (mut v_min, mut v_max) = (f64::INFINITY, f64::NEG_INFINITY);
     let (mut solves, mut iterations) = (0usize, 0usize);
@@ -419,7 +419,6 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
         }
         regen_j += fed * dt;
         regen_used_j += (fed - back_dc).max(0.0).min(drawn) * dt;
-        cond_j += flow.conductor_loss_w() * dt;
         contact_j += flow.contact_loss_w * dt;
         rail_j += flow.rail_loss_w * dt;
         if spec.record {
@@ -511,6 +510,7 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
         ));
     }
     let grid_j: f64 = subs.iter().map(|a| a.grid_j).sum();
+    let cond_j = contact_j + rail_j;
     let sub_loss_j: f64 = subs.iter().map(|a| a.loss_j).sum();
     let trains_j: f64 = trains.iter().map(|a| a.net_j).sum();
     // what passed through: the substations' energy both ways, the trains' both ways
