@@ -210,6 +210,7 @@ mod random_networks {
             length_km in 2.0f64..20.0,
             rc in 0.005f64..0.05,
             rr in 0.005f64..0.05,
+            held in prop::collection::vec(any::<bool>(), 1..8),
         ) {
             let tracks: Vec<_> = (0..n_tracks).map(|t| json!({"name": format!("t{t}"), "contact_ohm_per_km": rc * (1.0 + 0.3 * t as f64), "rail_ohm_per_km": rr})).collect();
             let mut substations: Vec<_> = subs.iter().enumerate().map(|(k, &(x, e, r, rev, pmax, on, back))| {
@@ -226,7 +227,17 @@ mod random_networks {
             }));
             let loads: Vec<Load> = loads.iter().map(|&(t, x, p)| Load { track: t % n_tracks, x_m: x * length_km * 1e3, power_w: p * 1e3 }).collect();
             match net.solve(&loads) {
-                Ok(flow) => check(&net, &loads, &flow),
+                Ok(flow) => {
+                    check(&net, &loads, &flow);
+                    // a guess of the held trains (the run gives the last step's) changes the way,
+                    // not the answer
+                    let guess: Vec<bool> = (0..loads.len()).map(|k| held[k % held.len()]).collect();
+                    let again = net.solve_from(&loads, &guess).expect("solved without the guess");
+                    for (a, b) in flow.loads.iter().zip(&again.loads) {
+                        prop_assert_eq!(a.state, b.state);
+                        prop_assert!(close(a.voltage_v, b.voltage_v, 1e-9) && (a.accepted_w - b.accepted_w).abs() <= 1e-6 * (1.0 + a.accepted_w.abs()));
+                    }
+                }
                 // an overload whose voltage collapses before the trains limit their current
                 Err(e) => {
                     eprintln!("no solution: {e}");

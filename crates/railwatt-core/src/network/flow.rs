@@ -212,13 +212,28 @@ impl Network {
 
     /// Solves the network for these loads.
     pub fn solve(&self, loads: &[Load]) -> Result<Flow> {
+        self.solve_from(loads, &[])
+    }
+
+    /// Solves the network for these loads, starting from a guess of which trains are held at the
+    /// maximum voltage (`held[k]`, e.g. the last step's; shorter or empty: none). Only a train
+    /// that feeds back is taken as held; the guess changes the way, not the answer.
+    pub fn solve_from(&self, loads: &[Load], held: &[bool]) -> Result<Flow> {
+        let guessed: Vec<bool> = loads.iter().enumerate().map(|(k, l)| l.power_w < 0.0 && held.get(k).copied().unwrap_or(false)).collect();
+        match self.solve_states(loads, guessed.clone()) {
+            // a guess that leads the search astray: again from none held
+            Err(_) if guessed.contains(&true) => self.solve_states(loads, vec![false; loads.len()]),
+            done => done,
+        }
+    }
+
+    fn solve_states(&self, loads: &[Load], mut curtailed: Vec<bool>) -> Result<Flow> {
         for (k, l) in loads.iter().enumerate() {
             if l.track >= self.tracks.len() || !l.x_m.is_finite() || !l.power_w.is_finite() {
                 return Err(Error::Simulation(format!("load {k}: track {} at {} m with {} W is not a valid load", l.track, l.x_m, l.power_w)));
             }
         }
         let c = Circuit::build(self, loads);
-        let mut curtailed = vec![false; loads.len()];
         let mut x = c.flat_start(self, loads);
         let mut iterations = 0;
         let mut seen: Vec<Vec<bool>> = Vec::new();

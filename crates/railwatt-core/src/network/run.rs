@@ -327,6 +327,9 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
     let mut active: Vec<usize> = Vec::new();
     let mut loads: Vec<Load> = Vec::new();
     let mut offered: Vec<f64> = Vec::new();
+    // which trains the line held at the maximum voltage in the last step: the next step's guess
+    let mut held = vec![false; spec.trains.len()];
+    let mut guess: Vec<bool> = Vec::new();
     for step in 0..n_steps {
         if step % 600 == 0 {
             progress(step, n_steps);
@@ -347,7 +350,9 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
             loads.push(Load { track: tracks[k], x_m: (p.start_km * 1e3) + p.sign * s_mid, power_w: power });
         }
         let t = start + step as f64 * dt;
-        let mut flow: Flow = net.solve(&loads).map_err(|e| at_time(e, t))?;
+        guess.clear();
+        guess.extend(active.iter().map(|&k| held[k]));
+        let mut flow: Flow = net.solve_from(&loads, &guess).map_err(|e| at_time(e, t))?;
         solves += 1;
         iterations += flow.newton_iterations;
         // a train held at the maximum voltage solves its step again with what the line takes
@@ -370,12 +375,15 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
             if !changed {
                 break;
             }
-            flow = net.solve(&loads).map_err(|e| at_time(e, t))?;
+            guess.clear();
+            guess.extend(flow.loads.iter().map(|l| l.state == LoadState::Curtailed));
+            flow = net.solve_from(&loads, &guess).map_err(|e| at_time(e, t))?;
             solves += 1;
             iterations += flow.newton_iterations;
         }
-        for &k in &active {
+        for (j, &k) in active.iter().enumerate() {
             runners[k].commit();
+            held[k] = flow.loads[j].state == LoadState::Curtailed;
         }
         // book the step
         let (mut drawn, mut fed) = (0.0, 0.0);
