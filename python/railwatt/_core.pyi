@@ -48,9 +48,9 @@ def load_flow(network: str, injections: list[tuple[str, float, float]]) -> str:
 
 def network_run(
     spec: str, progress: Optional[Callable[[int, int], object]] = None
-) -> tuple[str, tuple[list[str], bytes], tuple[list[str], bytes]]:
-    """network_run(spec_json, progress=None) -> (summary_json, network_table, trains_table); the
-    progress callable gets (steps done, steps in all) now and then."""
+) -> tuple[str, tuple[list[str], bytes], tuple[list[str], bytes], tuple[list[str], bytes]]:
+    """network_run(spec_json, progress=None) -> (summary_json, network_table, trains_table,
+    voltage_map_table); the progress callable gets (steps done, steps in all) now and then."""
 
 def option_schemas() -> str:
     """The JSON schemas of the simulation options (``options``) and of the planner options (``plan_options``)."""

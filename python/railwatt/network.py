@@ -268,11 +268,15 @@ def load_network_scenario(scenario: str | Path | Mapping[str, Any] | None = None
 @dataclass
 class NetworkRunResult:
     """A network run: ``summary`` (the network's, with ``substations`` and ``trains``), the
-    network's time series (one row per step) and the trains' (one row per train and step)."""
+    network's time series (one row per step: its powers and losses, each substation's power and
+    its mean over the last 15 minutes), the trains' (one row per train and step) and the voltage
+    map (per time bin, track and point along the line: the lowest and highest voltage between
+    contact line and rail)."""
 
     summary: dict[str, Any]
     network: pd.DataFrame
     trains: pd.DataFrame
+    voltage_map: pd.DataFrame
     scenario: NetworkScenario
 
     def substations(self) -> pd.DataFrame:
@@ -321,7 +325,7 @@ def run(
         "record": timeseries,
     }
     try:
-        summary, (nn, nd), (tn, td) = _core.network_run(to_json(spec), progress)
+        summary, (nn, nd), (tn, td), (mn, md) = _core.network_run(to_json(spec), progress)
     except _core.SpecError as e:
         raise SpecError([_located(scen, *i) for i in e.args[1]]) from None
     except _core.SimulationError as e:
@@ -333,7 +337,11 @@ def run(
         trains["state"] = pd.Categorical.from_codes(  # type: ignore[call-overload]
             trains["state"].to_numpy().astype(int), categories=["free", "curtailed", "low_voltage"]
         )
-    return NetworkRunResult(json.loads(summary), table(nn, nd), trains, scen)
+    vmap = table(mn, md)
+    if "track" in vmap:
+        names = [t["name"] for t in scen.network.doc["tracks"]]
+        vmap["track"] = pd.Categorical.from_codes(vmap["track"].to_numpy().astype(int), categories=names)  # type: ignore[call-overload]
+    return NetworkRunResult(json.loads(summary), table(nn, nd), trains, vmap, scen)
 
 
 def _located(scen: NetworkScenario, doc: str, path: str, message: str) -> tuple[str, str, str]:

@@ -52,6 +52,23 @@ fn one_load_between_two_substations_has_the_closed_form_voltage() {
 }
 
 #[test]
+fn the_voltage_along_the_line_falls_linearly_from_each_substation_to_the_load() {
+    let net = two_substations(4.0, "diode");
+    let (x, p) = (1500.0, 2.0e6);
+    let flow = net.solve(&[Load { track: 0, x_m: x, power_w: p }]).unwrap();
+    let (ua, ub, u) = (flow.substations[0].voltage_v, flow.substations[1].voltage_v, flow.loads[0].voltage_v);
+    // by hand: the drop from a busbar is its current times the loop resistance covered so far
+    let (ia, ib) = (flow.substations[0].current_a, flow.substations[1].current_a);
+    let xs = [-500.0, 0.0, 600.0, 1500.0, 2000.0, 4000.0, 4500.0];
+    let expected = [ua, ua, ua - 0.035 * 0.6 * ia, u, ub - 0.035 * 2.0 * ib, ub, ub];
+    let mut got = [0.0; 7];
+    flow.sample_voltage(0, &xs, &mut got);
+    for ((x, g), e) in xs.iter().zip(got).zip(expected) {
+        assert!(close(g, e, 1e-12), "at {x} m: {g} vs {e}");
+    }
+}
+
+#[test]
 fn a_regenerating_train_feeds_a_motoring_one_through_the_line() {
     // one substation at 0; a motoring train at 2 km, a regenerating one at 3 km
     let net = network(json!({

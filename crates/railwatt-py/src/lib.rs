@@ -284,11 +284,11 @@ fn load_flow(py: Python<'_>, network: &str, injections: Vec<(String, f64, f64)>)
     serde_json::to_string(&snap).map_err(|e| to_py(Error::Simulation(e.to_string())))
 }
 
-/// network_run(spec_json, progress=None) -> (summary_json, network_table, trains_table); the
-/// progress callable gets (steps done, steps in all) now and then.
+/// network_run(spec_json, progress=None) -> (summary_json, network_table, trains_table,
+/// voltage_map_table); the progress callable gets (steps done, steps in all) now and then.
 #[pyfunction]
 #[pyo3(signature = (spec, progress=None))]
-fn network_run<'py>(py: Python<'py>, spec: &str, progress: Option<PyObject>) -> PyResult<(String, Table<'py>, Table<'py>)> {
+fn network_run<'py>(py: Python<'py>, spec: &str, progress: Option<PyObject>) -> PyResult<(String, Table<'py>, Table<'py>, Table<'py>)> {
     let spec: railwatt_core::network::NetworkRunSpec = railwatt_core::spec::from_json("network run", spec).map_err(to_py)?;
     let report = |done: usize, all: usize| {
         if let Some(cb) = &progress {
@@ -300,7 +300,8 @@ fn network_run<'py>(py: Python<'py>, spec: &str, progress: Option<PyObject>) -> 
     };
     let out = py.allow_threads(|| railwatt_core::network::run_network(&spec, &report)).map_err(to_py)?;
     let summary = json(&out.summary)?;
-    Ok((summary, block(py, out.network.names, &out.network.data)?, block(py, out.trains.names, &out.trains.data)?))
+    let map = block(py, out.voltage_map.names, &out.voltage_map.data)?;
+    Ok((summary, block(py, out.network.names, &out.network.data)?, block(py, out.trains.names, &out.trains.data)?, map))
 }
 
 /// validate(kind, json, train_json=None) -> [(document, path, message)]

@@ -146,11 +146,32 @@ pub struct Flow {
     pub contact_loss_w: f64,
     pub rail_loss_w: f64,
     pub newton_iterations: usize,
+    /// Along each track, the voltage between its contact line and its rail at each site it
+    /// passes (bond sites and its trains), by position in m, in order.
+    pub profiles: Vec<Vec<(f64, f64)>>,
 }
 
 impl Flow {
     pub fn conductor_loss_w(&self) -> f64 {
         self.contact_loss_w + self.rail_loss_w
+    }
+
+    /// The voltage along `track` at the positions `xs` (m, ascending) into `out`: linear between
+    /// the sites (no current leaves a conductor between them), level beyond the last ones (a
+    /// dead end carries no current).
+    pub fn sample_voltage(&self, track: usize, xs: &[f64], out: &mut [f64]) {
+        let sites = &self.profiles[track];
+        let mut i = 0;
+        for (x, o) in xs.iter().zip(out.iter_mut()) {
+            while i + 1 < sites.len() && sites[i + 1].0 <= *x {
+                i += 1;
+            }
+            *o = match (sites.get(i), sites.get(i + 1)) {
+                (Some(&(x0, u0)), Some(&(x1, u1))) if *x > x0 => u0 + (u1 - u0) * (x - x0) / (x1 - x0).max(SAME_SITE_M),
+                (Some(&(_, u0)), _) => u0,
+                _ => f64::NAN,
+            };
+        }
     }
 }
 
@@ -338,6 +359,8 @@ struct Circuit {
     /// Each load's (contact, rail) nodes and current unknown.
     load_nodes: Vec<(usize, usize)>,
     load_j: Vec<usize>,
+    /// Along each track, its sites in order: (position, contact node, rail node).
+    track_sites: Vec<Vec<(f64, usize, usize)>>,
 }
 
 /// A site along the line in the unknowns' order: a bond site, or a train's point on one track.
@@ -383,6 +406,7 @@ impl Circuit {
         }
         // conductors: along each track, between the sites it passes in order
         let mut branches = Vec::new();
+        let mut track_sites = vec![Vec::new(); net.tracks.len()];
         for (t, track) in net.tracks.iter().enumerate() {
             let mut prev: Option<(f64, usize)> = None;
             for &s in &order {
@@ -393,6 +417,7 @@ impl Circuit {
                 if !on_track {
                     continue;
                 }
+                track_sites[t].push((sites[s].0, node_of[s].0, node_of[s].1));
                 if let Some((x0, p)) = prev {
                     let dx = (sites[s].0 - x0).max(SAME_SITE_M);
                     branches.push((node_of[p].0, node_of[s].0, 1.0 / (track.contact_ohm_per_m * dx), true));
@@ -424,7 +449,7 @@ impl Circuit {
         for &(p, m) in &sub_nodes {
             widen(p, m);
         }
-        Circuit { n, kl, ku, reference, branches, sub_nodes, load_nodes, load_j }
+        Circuit { n, kl, ku, reference, branches, sub_nodes, load_nodes, load_j, track_sites }
     }
 
     fn sub_voltage(&self, k: usize, x: &[f64]) -> f64 {
@@ -697,6 +722,7 @@ impl Circuit {
                 rail += loss;
             }
         }
-        Flow { loads: loads_out, substations, contact_loss_w: contact, rail_loss_w: rail, newton_iterations }
+        let profiles = self.track_sites.iter().map(|sites| sites.iter().map(|&(xs, c, r)| (xs, x[c] - x[r])).collect()).collect();
+        Flow { loads: loads_out, substations, contact_loss_w: contact, rail_loss_w: rail, newton_iterations, profiles }
     }
 }

@@ -38,6 +38,13 @@ pub struct NetworkRunSpec {
 
 /// How often one step's network is solved again after trains re-solved their chains.
 const MAX_RESOLVES: usize = 8;
+/// The voltage map (recorded runs): at most this many time bins, and grid points along the line
+/// at the first of these spacings (m) that needs at most `MAP_POINTS`.
+const MAP_BINS: usize = 720;
+const MAP_POINTS: f64 = 250.0;
+const MAP_SPACINGS_M: [f64; 10] = [10.0, 20.0, 50.0, 100.0, 200.0, 250.0, 500.0, 1000.0, 2000.0, 5000.0];
+/// The window of the substations' mean power, s.
+const MEAN_WINDOW_S: f64 = 900.0;
 
 fn one_second() -> f64 {
     1.0
@@ -187,13 +194,73 @@ pub struct NetworkSummary {
     pub warnings: Vec<String>,
 }
 
-/// A network run's results: the summary, the network's time series (one row per step) and the
-/// trains' (one row per train and step on the line), when recorded.
+/// A network run's results: the summary, the network's time series (one row per step, with each
+/// substation's power and its mean over the last 15 minutes), the trains' (one row per train and
+/// step on the line) and the voltage map (the lowest and highest voltage along each track, on a
+/// grid of positions, per time bin), when recorded.
 #[derive(Debug, Clone)]
 pub struct NetworkResults {
     pub summary: NetworkSummary,
     pub network: Columns,
     pub trains: Columns,
+    pub voltage_map: Columns,
+}
+
+/// The lowest and highest voltage along each track at grid points, over time bins of a few steps.
+struct VoltageMap {
+    xs: Vec<f64>,
+    bin_steps: usize,
+    lo: Vec<Vec<f64>>,
+    hi: Vec<Vec<f64>>,
+    sample: Vec<f64>,
+    cols: Columns,
+}
+
+impl VoltageMap {
+    /// A map over `[from_m, to_m]` for `tracks` tracks and a run of `n_steps`.
+    fn new(from_m: f64, to_m: f64, tracks: usize, n_steps: usize) -> VoltageMap {
+        let span = (to_m - from_m).max(0.0);
+        let dx = MAP_SPACINGS_M.iter().copied().find(|d| span / d <= MAP_POINTS).unwrap_or(span / MAP_POINTS).max(1.0);
+        let (a, b) = ((from_m / dx).floor() as i64, (to_m / dx).ceil() as i64);
+        let xs: Vec<f64> = (a..=b).map(|i| i as f64 * dx).collect();
+        let mut cols = Columns::default();
+        for name in ["time_s", "track", "position_km", "voltage_min_v", "voltage_max_v"] {
+            cols.add(name, 0);
+        }
+        let n = xs.len();
+        VoltageMap {
+            bin_steps: n_steps.div_ceil(MAP_BINS).max(1),
+            lo: vec![vec![f64::INFINITY; n]; tracks],
+            hi: vec![vec![f64::NEG_INFINITY; n]; tracks],
+            sample: vec![0.0; n],
+            xs,
+            cols,
+        }
+    }
+
+    /// Takes in one step's flow; at the end of a bin (or of the run), writes the bin's rows.
+    fn record(&mut self, flow: &Flow, step: usize, last: bool, bin_start_s: impl Fn(usize) -> f64) {
+        for t in 0..self.lo.len() {
+            flow.sample_voltage(t, &self.xs, &mut self.sample);
+            for (p, &u) in self.sample.iter().enumerate() {
+                self.lo[t][p] = self.lo[t][p].min(u);
+                self.hi[t][p] = self.hi[t][p].max(u);
+            }
+        }
+        if (step + 1) % self.bin_steps == 0 || last {
+            let t0 = bin_start_s(step - step % self.bin_steps);
+            for t in 0..self.lo.len() {
+                for (p, &x) in self.xs.iter().enumerate() {
+                    let row = [t0, t as f64, x / 1e3, self.lo[t][p], self.hi[t][p]];
+                    for (c, v) in self.cols.data.iter_mut().zip(row) {
+                        c.push(v);
+                    }
+                }
+                self.lo[t].fill(f64::INFINITY);
+                self.hi[t].fill(f64::NEG_INFINITY);
+            }
+        }
+    }
 }
 
 /// Per-substation sums over the run.
@@ -324,6 +391,15 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
         }
     }
 
+    let mut map = spec.record.then(|| {
+        // the line's extent: its substations and where the trains start and end
+        let ends = kinds.iter().flat_map(|(_, p)| {
+            let s = &p.traj.position_m;
+            [p.start_km * 1e3, p.start_km * 1e3 + p.sign * (s[s.len() - 1] - s[0])]
+        });
+        let (lo, hi) = net.substations.iter().map(|s| s.x_m).chain(ends).fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| (lo.min(x), hi.max(x)));
+        VoltageMap::new(lo, hi, net.tracks.len(), n_steps)
+    });
     let mut active: Vec<usize> = Vec::new();
     let mut loads: Vec<Load> = Vec::new();
     let mut offered: Vec<f64> = Vec::new();
@@ -429,6 +505,9 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
         regen_used_j += (fed - back_dc).max(0.0).min(drawn) * dt;
         contact_j += flow.contact_loss_w * dt;
         rail_j += flow.rail_loss_w * dt;
+        if let Some(m) = map.as_mut() {
+            m.record(&flow, step, step + 1 == n_steps, |k| start + k as f64 * dt);
+        }
         if spec.record {
             let subs_w: f64 = flow.substations.iter().map(|s| s.grid_power_w).sum();
             let trains_w: f64 = flow.loads.iter().map(|l| l.accepted_w).sum();
@@ -457,12 +536,19 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
     }
     progress(n_steps, n_steps);
 
-    let window = ((900.0 / dt).round() as usize).max(1);
+    let window = ((MEAN_WINDOW_S / dt).round() as usize).max(1);
+    let means: Vec<Vec<f64>> = subs.iter().map(|a| sliding_means(&a.power_w, window)).collect();
+    if spec.record {
+        for (s, m) in net.substations.iter().zip(&means) {
+            let c = ncols.add(format!("power_{}_15min_kw", s.name), 0);
+            ncols.data[c] = m.iter().map(|w| w / 1e3).collect();
+        }
+    }
     let substations_out: Vec<SubstationOut> = net
         .substations
         .iter()
-        .zip(&subs)
-        .map(|(s, a)| SubstationOut {
+        .zip(subs.iter().zip(&means))
+        .map(|(s, (a, means))| SubstationOut {
             name: s.name.clone(),
             position_km: s.x_m / 1e3,
             in_service: s.in_service,
@@ -470,7 +556,7 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
             energy_fed_back_kwh: a.fed_back_j / 3.6e6,
             losses_kwh: a.loss_j / 3.6e6,
             peak_power_kw: a.peak_w / 1e3,
-            peak_power_15min_kw: peak_mean(&a.power_w, window) / 1e3,
+            peak_power_15min_kw: means.iter().copied().fold(f64::NAN, f64::max) / 1e3,
             rms_current_a: if n_steps > 0 { (a.i2s / (n_steps as f64 * dt)).sqrt() } else { 0.0 },
             peak_current_a: a.peak_i,
         })
@@ -550,7 +636,8 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
         trains: trains_out,
         warnings,
     };
-    Ok(NetworkResults { summary, network: ncols, trains: tcols })
+    let voltage_map = map.map(|m| m.cols).unwrap_or_default();
+    Ok(NetworkResults { summary, network: ncols, trains: tcols, voltage_map })
 }
 
 fn at_time(e: Error, t: f64) -> Error {
@@ -560,17 +647,37 @@ fn at_time(e: Error, t: f64) -> Error {
     }
 }
 
-/// The highest mean of `window` consecutive values (of all of them when fewer).
-fn peak_mean(values: &[f64], window: usize) -> f64 {
-    if values.is_empty() {
-        return 0.0;
+/// At each value, the mean of the `window` values that end there (of all of them when there are
+/// fewer); NaN where the window is not full yet. Its highest value is the substation's peak mean.
+fn sliding_means(values: &[f64], window: usize) -> Vec<f64> {
+    let w = window.min(values.len()).max(1);
+    let mut out = vec![f64::NAN; values.len()];
+    let mut sum = 0.0;
+    for (i, v) in values.iter().enumerate() {
+        sum += v;
+        if i >= w {
+            sum -= values[i - w];
+        }
+        if i + 1 >= w {
+            out[i] = sum / w as f64;
+        }
     }
-    let w = window.min(values.len());
-    let mut sum: f64 = values[..w].iter().sum();
-    let mut best = sum;
-    for i in w..values.len() {
-        sum += values[i] - values[i - w];
-        best = best.max(sum);
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::sliding_means;
+
+    #[test]
+    fn sliding_means_are_full_windows_or_the_whole_run() {
+        let m = sliding_means(&[1.0, 2.0, 3.0, 6.0], 2);
+        assert!(m[0].is_nan());
+        assert_eq!(&m[1..], &[1.5, 2.5, 4.5]);
+        // a run shorter than the window: the mean of all of it, at its end
+        let m = sliding_means(&[1.0, 2.0, 3.0, 6.0], 10);
+        assert!(m[..3].iter().all(|v| v.is_nan()));
+        assert_eq!(m[3], 3.0);
+        assert!(sliding_means(&[], 3).is_empty());
     }
-    best / w as f64
 }
