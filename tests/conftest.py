@@ -1,4 +1,6 @@
 import os
+import shutil
+import subprocess
 
 import pytest
 from hypothesis import settings
@@ -35,3 +37,44 @@ def edited_track(folder, column, value, name="regional_140"):
         w.writeheader()
         w.writerows({**r, column: value(r)} for r in rows)
     return path
+
+
+def render_in_chromium(page, shot):
+    """Opens an HTML page in headless Chromium with no network and takes a screenshot; asserts that
+    the page logged nothing to the console (a script error, or something it tried to fetch) and
+    that the screenshot was drawn. Skips where Chromium is missing, except in CI."""
+    import re
+
+    browser = shutil.which("chromium") or shutil.which("chromium-browser")
+    if browser is None:
+        if os.environ.get("CI"):
+            pytest.fail("chromium is not installed (dev.sh test installs it as root)")
+        pytest.skip("chromium is not installed")
+    html = page.read_text()
+    # self-contained: no script, style sheet or image loaded from elsewhere
+    assert not re.search(r"<(script|link|img)[^>]+(src|href)=[\"']?(https?:)?//", html)
+    r = subprocess.run(
+        [
+            browser,
+            "--headless=new",
+            "--no-sandbox",
+            "--disable-gpu",
+            # WebGL (plotly's large scatter plots) on the software renderer, said explicitly
+            "--enable-unsafe-swiftshader",
+            "--hide-scrollbars",
+            "--host-resolver-rules=MAP * ~NOTFOUND",
+            "--enable-logging=stderr",
+            "--log-level=0",
+            "--virtual-time-budget=8000",
+            "--window-size=1400,2400",
+            f"--screenshot={shot}",
+            page.as_uri(),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    # the software renderer's own performance notes ("GL Driver Message") are not the page's
+    console = [ln for ln in r.stderr.splitlines() if ":CONSOLE" in ln and "GL Driver Message" not in ln]
+    assert not console, console
+    assert shot.exists() and shot.stat().st_size > 20_000

@@ -399,11 +399,18 @@ def _cmd_sweep(a: argparse.Namespace) -> int:
 
 def _cmd_network_run(a: argparse.Namespace) -> int:
     from . import network
-    from .report.network import NETWORK_FORMATS, check_network_formats, headline_rows, write_network_outputs
+    from .extras import available
+    from .report.network import NETWORK_DEFAULT_FORMATS, check_network_formats, headline_rows, write_network_outputs
 
     say = _progress(a.json)
-    formats = [f.strip() for f in a.format.split(",")] if a.format else list(NETWORK_FORMATS)
-    check_network_formats(formats)
+    if a.format:
+        formats = [f.strip() for f in a.format.split(",")]
+        check_network_formats(formats)
+    else:
+        # of the defaults, those whose extra is not installed are left out, and said so
+        formats, missing = available(list(NETWORK_DEFAULT_FORMATS))
+        for line in missing:
+            print(f"railwatt: note: {line}", file=sys.stderr)
     scen = network.load_network_scenario(a.scenario)
     say(f"network scenario {scen.source}: {len(scen.trains)} trains on {scen.network.source}")
     shown = [-1]
@@ -592,7 +599,7 @@ def build_parser() -> argparse.ArgumentParser:
     nr = nsub.add_parser("run", help="run a network scenario: every train planned and stepped with the network")
     nr.add_argument("scenario", nargs="?", help="network scenario file or library name (default: the embedded one)")
     nr.add_argument("--out", help="write the outputs into this folder")
-    nr.add_argument("--format", help="comma-separated: json,csv,xlsx (default: all)")
+    nr.add_argument("--format", help="comma-separated: json,csv,xlsx,html,png (default: json,csv,xlsx,html)")
     nr.add_argument("--json", action="store_true", help="print the network's summary as one JSON object")
     nr.set_defaults(func=_cmd_network_run)
     lf = nsub.add_parser("load-flow", help="one snapshot of a network with constant-power injections")

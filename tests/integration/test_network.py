@@ -116,17 +116,96 @@ def test_network_run_writes_its_files(tmp_path):
     assert names == [
         "manifest.json",
         "network.xlsx",
+        "network_report.html",
         "network_summary.json",
         "network_timeseries.csv",
         "substations.csv",
         "trains.csv",
         "trains_timeseries.csv",
+        "voltage_map.csv",
     ]
     import pandas as pd
 
     ts = pd.read_csv(out / "trains_timeseries.csv")
     assert {"time_s", "train", "position_km", "power_kw", "accepted_kw", "voltage_v", "state"} <= set(ts.columns)
     assert "network scenario" in r.stderr and "steps" in r.stderr, "progress is shown"
+    vmap = pd.read_csv(out / "voltage_map.csv")
+    assert list(vmap.columns) == ["time_s", "track", "position_km", "voltage_min_v", "voltage_max_v"]
+    assert set(vmap["track"]) == {"up", "down"}
+    import openpyxl
+
+    wb = openpyxl.load_workbook(out / "network.xlsx", read_only=True)
+    assert {"Summary", "Substations", "Trains", "Network", "Trains_timeseries", "Voltage_envelope", "Charts"} <= set(
+        wb.sheetnames
+    )
+
+
+def test_the_network_report_renders_in_headless_chromium(small_run, tmp_path):
+    from conftest import render_in_chromium
+
+    from railwatt.report.network import write_network_outputs
+
+    write_network_outputs(tmp_path, ["html", "png"], small_run)
+    page = (tmp_path / "network_report.html").read_text()
+    for section in ("time-distance", "voltage-map-up", "voltage-map-down", "voltage-envelope", "substation-power"):
+        assert f'<section id="{section}">' in page, section
+    assert '<section id="energy-flows">' in page
+    for png in ("time_distance.png", "voltage_map.png", "voltage_envelope.png", "substation_power.png"):
+        assert (tmp_path / png).read_bytes()[:4] == b"\x89PNG", png
+    render_in_chromium(tmp_path / "network_report.html", tmp_path / "shot.png")
+
+
+def test_the_energy_flows_balance_at_every_node(small_run):
+    from railwatt.report.network import energy_flows
+
+    flows = energy_flows(small_run.summary)
+    nodes = {n for a, b, _ in flows for n in (a, b)}
+    sources, sinks = (
+        {"grid", "braking trains"},
+        {
+            "grid, fed back",
+            "losses in substations",
+            "losses in contact lines and rails",
+            "drawing trains",
+            "their rheostats and brakes",
+        },
+    )
+    scale = small_run.summary["energy_substations_kwh"]
+    for n in nodes - sources - sinks:
+        inflow = sum(v for a, b, v in flows if b == n)
+        outflow = sum(v for a, b, v in flows if a == n)
+        assert inflow == pytest.approx(outflow, abs=1e-9 * scale), n
+    # what the drawing trains take is what they drew: their net plus what they fed back
+    trains = small_run.summary["trains"]
+    drawn = sum(v for a, b, v in flows if b == "drawing trains")
+    net_and_back = sum(t["energy_pantograph_net_kwh"] + t["energy_regenerated_kwh"] for t in trains)
+    assert drawn == pytest.approx(net_and_back, rel=1e-12)
+
+
+def test_the_15_minute_means_are_the_means_of_the_last_15_minutes(small_run):
+    # recomputed apart from the core's running sum: pandas' rolling mean over 900 steps of 1 s
+    net = small_run.network
+    for sub in small_run.summary["substations"]:
+        power = net[f"power_{sub['name']}_kw"]
+        mine = power.rolling(900).mean()
+        core = net[f"power_{sub['name']}_15min_kw"]
+        assert core.iloc[:899].isna().all()
+        assert (core.iloc[899:] - mine.iloc[899:]).abs().max() <= 1e-9 * (power.abs().max() + 1.0)
+        assert sub["peak_power_15min_kw"] == pytest.approx(mine.max(), rel=1e-12)
+
+
+def test_a_table_longer_than_a_worksheet_goes_on_in_the_next(small_run, tmp_path, monkeypatch):
+    import openpyxl
+
+    from railwatt.report import network as report
+
+    monkeypatch.setattr(report, "SHEET_ROWS", 1001)
+    report.write_network_outputs(tmp_path, ["xlsx"], small_run)
+    wb = openpyxl.load_workbook(tmp_path / "network.xlsx", read_only=True)
+    parts = [n for n in wb.sheetnames if n == "Trains_timeseries" or n.startswith("Trains_timeseries_")]
+    assert len(parts) == -(-len(small_run.trains) // 1000)
+    rows = sum(wb[n].max_row - 1 for n in parts)
+    assert rows == len(small_run.trains), "no row is lost"
 
 
 def test_load_flow_gives_the_documented_keys():

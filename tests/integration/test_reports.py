@@ -1,8 +1,6 @@
 """Outputs people read: tables, workbook, HTML report in a real browser, plots, atomic writing."""
 
 import json
-import os
-import shutil
 import signal
 import subprocess
 import sys
@@ -12,6 +10,7 @@ import zipfile
 import pandas as pd
 import pytest
 
+from conftest import render_in_chromium
 from railwatt.report import energy_flows, section_table, summary_table, write_outputs
 from railwatt.scenario import load_scenario, run_scenario
 
@@ -91,46 +90,9 @@ def test_timeseries_files_round_trip(default_outputs):
         assert (out / png).read_bytes()[:4] == b"\x89PNG"
 
 
-def _chromium():
-    return shutil.which("chromium") or shutil.which("chromium-browser")
-
-
 def test_html_report_renders_in_headless_chromium(default_outputs, tmp_path):
-    browser = _chromium()
-    if browser is None:
-        if os.environ.get("CI"):
-            pytest.fail("chromium is not installed (dev.sh test installs it as root)")
-        pytest.skip("chromium is not installed")
     out, *_ = default_outputs
-    import re
-
-    html = (out / "report.html").read_text()
-    # self-contained: no script, style sheet or image loaded from elsewhere
-    assert not re.search(r"<(script|link|img)[^>]+(src|href)=[\"']?(https?:)?//", html)
-    shot = tmp_path / "report.png"
-    # and the browser gets no network: anything the page tried to fetch would fail in the console
-    r = subprocess.run(
-        [
-            browser,
-            "--headless=new",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--hide-scrollbars",
-            "--host-resolver-rules=MAP * ~NOTFOUND",
-            "--enable-logging=stderr",
-            "--log-level=0",
-            "--virtual-time-budget=8000",
-            "--window-size=1400,2400",
-            f"--screenshot={shot}",
-            (out / "report.html").as_uri(),
-        ],
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
-    console = [ln for ln in r.stderr.splitlines() if ":CONSOLE" in ln]
-    assert not console, console
-    assert shot.exists() and shot.stat().st_size > 20_000
+    render_in_chromium(out / "report.html", tmp_path / "report.png")
 
 
 def test_an_interrupted_run_leaves_no_corrupt_output(tmp_path):

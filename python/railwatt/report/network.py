@@ -1,5 +1,9 @@
 """A network run's files: its summary (JSON), its tables (CSV: the network's time series, the
-trains' positions, powers and voltages, the substations, the trains) and a workbook (XLSX)."""
+trains' positions, powers and voltages, the voltage map, the substations, the trains), a workbook
+(XLSX), a report (HTML) and its plots (PNG).
+
+What the figures show is decided here once (the energy flows, the points of the time-distance
+graph, the voltage envelope); ``network_html`` and ``network_plots`` draw them."""
 
 from __future__ import annotations
 
@@ -9,12 +13,29 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any, Callable
 
 from ..errors import SpecError
+from ..extras import check_formats
 from .writer import publish
 
 if TYPE_CHECKING:
+    import pandas as pd
+
     from ..network import NetworkRunResult
 
-NETWORK_FORMATS = ("json", "csv", "xlsx")
+NETWORK_FORMATS = ("json", "csv", "xlsx", "html", "png")
+#: what `railwatt network run --out` writes unless told (those whose extras are installed)
+NETWORK_DEFAULT_FORMATS = ("json", "csv", "xlsx", "html")
+#: the most rows of one worksheet (Excel's limit, the header row included)
+SHEET_ROWS = 1_048_576
+#: the colours of a train's power, fed back to drawn: grey at zero, so that coasting and standing
+#: trains stay visible
+POWER_COLORS = ("#2166ac", "#b0b0b0", "#b2182b")
+#: the network's voltage limits as the summary gives them, with what each means (figures)
+VOLTAGE_LIMITS = (
+    ("max_voltage_v", "maximum: regeneration held"),
+    ("nominal_voltage_v", "nominal"),
+    ("low_voltage_threshold_v", "drawing reduced below"),
+    ("min_voltage_v", "minimum: nothing drawn"),
+)
 #: the headline figures of a network run, with their labels and units (text, workbook)
 HEADLINE = (
     ("energy_substations_kwh", "substations, from the grid (net)", "kWh"),
@@ -38,10 +59,61 @@ def headline_rows(summary: dict[str, Any]) -> list[tuple[str, str, Any, str]]:
 
 
 def check_network_formats(formats: Sequence[str]) -> None:
-    """Refuses a format a network run cannot write (before the run, and again when writing)."""
+    """Refuses a format a network run cannot write, or whose extra is not installed (before the
+    run, and again when writing)."""
     unknown = [f for f in formats if f not in NETWORK_FORMATS]
     if unknown:
         raise SpecError([("--format", unknown[0], f"unknown format (use {', '.join(NETWORK_FORMATS)})")])
+    check_formats(formats)
+
+
+def energy_flows(summary: dict[str, Any]) -> list[tuple[str, str, float]]:
+    """The energy flows of the whole system (source, target, kWh), each node balanced: the grid
+    feeds the substations, which feed the line (or take from it) and lose some; braking trains
+    feed the line what it takes, the rest to their own rheostats and brakes; the line feeds the
+    drawing trains and loses some in its conductors."""
+    s = summary
+    fed_back = s["energy_substations_fed_back_kwh"]
+    to_line = s["energy_substations_kwh"] - s["energy_substation_losses_kwh"]
+    line = "contact lines and rails"
+    flows = [
+        ("grid", "substations", s["energy_substations_kwh"] + fed_back),
+        ("substations", "grid, fed back", fed_back),
+        ("substations", "losses in substations", s["energy_substation_losses_kwh"]),
+        ("substations", line, to_line) if to_line >= 0 else (line, "substations", -to_line),
+        ("braking trains", line, s["energy_regenerated_kwh"]),
+        ("braking trains", "their rheostats and brakes", s["energy_regeneration_curtailed_kwh"]),
+        (line, "losses in contact lines and rails", s["energy_conductor_losses_kwh"]),
+        (line, "drawing trains", s["energy_trains_pantograph_net_kwh"] + s["energy_regenerated_kwh"]),
+    ]
+    return [(a, b, v) for a, b, v in flows if v > 0]
+
+
+def time_distance_points(trains: pd.DataFrame, start_s: float, step_s: float, most: int) -> pd.DataFrame:
+    """The trains' rows every k-th step of the run (the same steps for every train), k the
+    smallest that keeps at most ``most`` rows."""
+    k = max(1, -(-len(trains) // most))
+    if k == 1:
+        return trains
+    steps = ((trains["time_s"] - start_s) / step_s).round().astype("int64")
+    picked: pd.DataFrame = trains[steps % k == 0]
+    return picked
+
+
+def voltage_envelope(voltage_map: pd.DataFrame) -> pd.DataFrame:
+    """The lowest and highest voltage over the whole run at each point of each track."""
+    env: pd.DataFrame = (
+        voltage_map.groupby(["track", "position_km"], observed=True)
+        .agg(voltage_min_v=("voltage_min_v", "min"), voltage_max_v=("voltage_max_v", "max"))
+        .reset_index()
+    )
+    return env
+
+
+def clock(seconds: float) -> str:
+    """A time of day, H:MM:SS (past midnight counting on: 25:10:00)."""
+    t = int(round(seconds))
+    return f"{t // 3600}:{t // 60 % 60:02d}:{t % 60:02d}"
 
 
 def write_network_outputs(
@@ -62,10 +134,19 @@ def write_network_outputs(
         elif fmt == "csv":
             files.append(("network_timeseries.csv", lambda p: result.network.to_csv(p, index=False)))
             files.append(("trains_timeseries.csv", lambda p: result.trains.to_csv(p, index=False)))
+            files.append(("voltage_map.csv", lambda p: result.voltage_map.to_csv(p, index=False)))
             files.append(("substations.csv", lambda p: subs.to_csv(p, index=False)))
             files.append(("trains.csv", lambda p: trains.to_csv(p, index=False)))
         elif fmt == "xlsx":
             files.append(("network.xlsx", lambda p: _workbook(p, result)))
+        elif fmt == "html":
+            from .network_html import write_network_html
+
+            files.append(("network_report.html", lambda p: write_network_html(p, result)))
+        elif fmt == "png":
+            from .network_plots import network_pngs
+
+            files += network_pngs(result)
     sources = {"network": result.scenario.network.source, "scenario": result.scenario.source}
     return publish(out_dir, files, sources, say)
 
@@ -87,15 +168,48 @@ def _workbook(path: str, result: NetworkRunResult) -> None:
     ws.set_column(0, 0, 40)
     ws.set_column(1, 1, 16)
     ws.set_column(3, 3, 40)
+    envelope = voltage_envelope(result.voltage_map) if len(result.voltage_map) else None
     for name, df in (("Substations", result.substations()), ("Trains", result.train_table())):
         ws = wb.add_worksheet(name)
         ws.write_row(0, 0, list(df.columns), bold)
         for i, row in enumerate(df.itertuples(index=False), start=1):
             ws.write_row(i, 0, ["" if v is None else v for v in row])
-    for name, df in (("Network", result.network), ("Trains_timeseries", result.trains)):
-        ws = wb.add_worksheet(name)
-        ws.write_row(0, 0, list(df.columns), bold)
+    sheets = [("Network", result.network), ("Trains_timeseries", result.trains)]
+    if envelope is not None:
+        sheets.append(("Voltage_envelope", envelope))
+    for name, df in sheets:
         cols = [df[c].astype(str).to_numpy() if df[c].dtype == "category" else df[c].to_numpy() for c in df.columns]
-        for i in range(len(df)):
-            ws.write_row(i + 1, 0, [c[i] for c in cols])
+        # a table longer than a sheet goes on in the next ones (Trains_timeseries_2, ...)
+        per_sheet = SHEET_ROWS - 1
+        for part, first in enumerate(range(0, max(len(df), 1), per_sheet)):
+            ws = wb.add_worksheet(name if part == 0 else f"{name}_{part + 1}")
+            ws.write_row(0, 0, list(df.columns), bold)
+            for i in range(first, min(first + per_sheet, len(df))):
+                ws.write_row(i - first + 1, 0, [c[i] for c in cols])
+    _mean_power_chart(wb, result)
     wb.close()
+
+
+def _mean_power_chart(wb: Any, result: NetworkRunResult) -> None:
+    """A chart of each substation's 15-minute mean power, over the Network sheet's columns."""
+    df = result.network
+    if not len(df) or len(df) > SHEET_ROWS - 1:
+        return
+    chart = wb.add_chart({"type": "scatter", "subtype": "straight"})
+    time_col = list(df.columns).index("time_s")
+    for sub in result.summary["substations"]:
+        col = list(df.columns).index(f"power_{sub['name']}_15min_kw")
+        chart.add_series(
+            {
+                "name": sub["name"],
+                "categories": ["Network", 1, time_col, len(df), time_col],
+                "values": ["Network", 1, col, len(df), col],
+                "line": {"width": 1.25},
+            }
+        )
+    chart.set_title({"name": "Substations: mean power over the last 15 minutes"})
+    chart.set_x_axis({"name": "time of day [s]"})
+    chart.set_y_axis({"name": "power from the grid [kW]"})
+    chart.set_size({"width": 960, "height": 480})
+    ws = wb.add_worksheet("Charts")
+    ws.insert_chart(1, 1, chart)

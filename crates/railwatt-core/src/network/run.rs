@@ -189,6 +189,12 @@ pub struct NetworkSummary {
     /// At the trains' pantographs and the substations' busbars.
     pub voltage_min_v: f64,
     pub voltage_max_v: f64,
+    /// The network's limits: where regeneration is held, where drawing is reduced from, where it
+    /// stops, and the nominal voltage.
+    pub max_voltage_v: f64,
+    pub low_voltage_threshold_v: f64,
+    pub min_voltage_v: f64,
+    pub nominal_voltage_v: f64,
     pub substations: Vec<SubstationOut>,
     pub trains: Vec<TrainOut>,
     pub warnings: Vec<String>,
@@ -247,7 +253,7 @@ impl VoltageMap {
                 self.hi[t][p] = self.hi[t][p].max(u);
             }
         }
-        if (step + 1) % self.bin_steps == 0 || last {
+        if (step + 1).is_multiple_of(self.bin_steps) || last {
             let t0 = bin_start_s(step - step % self.bin_steps);
             for t in 0..self.lo.len() {
                 for (p, &x) in self.xs.iter().enumerate() {
@@ -632,6 +638,10 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
         network_balance_residual: (grid_j - trains_j - cond_j - sub_loss_j).abs() / throughput,
         voltage_min_v: v_min,
         voltage_max_v: v_max,
+        max_voltage_v: net.max_v,
+        low_voltage_threshold_v: net.threshold_v,
+        min_voltage_v: net.min_v,
+        nominal_voltage_v: net.nominal_v,
         substations: substations_out,
         trains: trains_out,
         warnings,
