@@ -366,7 +366,7 @@ def _clip(text: str, width: int) -> str:
 
 
 def _cmd_sweep(a: argparse.Namespace) -> int:
-    from .sweep import expand, load_sweep, plot_sweep, run_sweep
+    from .sweep import expand, load_sweep, plot_sweep, plotted, run_sweep
 
     t0 = time.perf_counter()
 
@@ -391,7 +391,7 @@ def _cmd_sweep(a: argparse.Namespace) -> int:
         force=a.force,
     )
     print(file=sys.stderr)
-    files = plot_sweep(table, names, out, doc.get("indicators") or ("energy_pantograph_net_kwh", "wh_per_km"))
+    files = plot_sweep(table, names, out, plotted(doc))
     errors = int((table["status"] != "ok").sum())
     print(f"{len(table)} rows ({errors} errors) in {out}/results.parquet and results.csv; {len(files)} plots")
     return 0 if errors == 0 else 1

@@ -172,9 +172,12 @@ def _entries(
     return out
 
 
-def load_network_scenario(scenario: str | Path | Mapping[str, Any] | None = None) -> NetworkScenario:
+def load_network_scenario(
+    scenario: str | Path | Mapping[str, Any] | None = None, beside: str | Path | None = None
+) -> NetworkScenario:
     """A network scenario from a library name, a YAML/JSON file or a dict (default: the embedded
-    metro peak); every problem of its fields at once."""
+    metro peak); every problem of its fields at once. Files it names are found beside it, or for
+    a dict beside the file ``beside`` (else from the working directory)."""
     from . import library
 
     loaded = load_document("network_scenarios", scenario, library.DEFAULT_NETWORK_SCENARIO, "network scenario")
@@ -250,19 +253,19 @@ def load_network_scenario(scenario: str | Path | Mapping[str, Any] | None = None
         issues.append((src, "time_step_s", f"{step!r}: expected a number of seconds"))
     if issues:
         raise SpecError(issues)
-    base = Path(src).parent if not src.startswith("<") else Path.cwd()
+    folder = Path(src).parent if not src.startswith("<") else Path(beside).parent if beside is not None else None
 
-    def beside(ref: Any) -> Any:
+    def found(ref: Any) -> Any:
         # a file named in the scenario is found beside it
-        if isinstance(ref, str) and not src.startswith("<") and (base / ref).is_file():
-            return base / ref
+        if isinstance(ref, str) and folder is not None and (folder / ref).is_file():
+            return folder / ref
         return ref
 
     for tr_run in trains:
-        tr_run.train = beside(tr_run.train)
-    network = load_network(beside(doc["network"]))
+        tr_run.train = found(tr_run.train)
+    network = load_network(found(doc["network"]))
     name = str(doc.get("name") or Path(src).stem)
-    return NetworkScenario(name, src, network, beside(doc["track"]), overrides, trains, float(step), doc)
+    return NetworkScenario(name, src, network, found(doc["track"]), overrides, trains, float(step), doc)
 
 
 @dataclass

@@ -19,6 +19,9 @@ A path is that of ``--set``: it starts with the document it changes: ``train``, 
 ``.profile``) names the documents themselves: each train then runs with its own topology unless the
 base scenario names one.
 
+A sweep with ``kind: network`` varies a network scenario instead (see ``railwatt.network_sweep``):
+the same axes, combinations, folders and resume, each variant a run of many trains on the network.
+
 Every chunk of variants is written as its own Parquet part, under a temporary name then renamed, so
 a stopped sweep loses at most the chunks in flight; ``resume`` skips the chunks already written.
 Results do not depend on the number of workers: each variant is computed on its own.
@@ -79,7 +82,9 @@ DEFAULT_INDICATORS = [
 ]
 
 
-FIELDS = ("name", "description", "base", "axes", "combine", "indicators", "chunk")
+FIELDS = ("name", "description", "kind", "base", "axes", "combine", "indicators", "chunk")
+#: what a sweep varies: a scenario of one train (``train``, the default) or a network scenario
+KINDS = ("train", "network")
 AXIS_FIELDS = ("path", "values", "range", "random")
 #: the most variants a sweep runs without ``force``
 MAX_VARIANTS = 10_000_000
@@ -102,6 +107,12 @@ def load_sweep(path_or_dict: str | Path | dict[str, Any], force: bool = False) -
             issues.append((src, k, "expected text"))
     if "base" in doc and not isinstance(doc["base"], (str, dict)):
         issues.append((src, "base", "expected a scenario: a library name, a file or a mapping"))
+    kind = doc.get("kind", "train")
+    if kind not in KINDS:
+        issues.append((src, "kind", f"{kind!r}: one of {', '.join(KINDS)}"))
+    network = kind == "network"
+    if network:
+        from . import network_sweep
     axes = doc.get("axes")
     if not isinstance(axes, list) or not axes:
         issues.append((src, "axes", "give a list of axes, each with a path and values, a range or random"))
@@ -116,7 +127,11 @@ def load_sweep(path_or_dict: str | Path | dict[str, Any], force: bool = False) -
             if k not in AXIS_FIELDS:
                 issues.append((src, f"{p}.{k}", f"unknown field (known: {', '.join(AXIS_FIELDS)})"))
         path = ax["path"]
-        if not _case.is_reference(path):
+        if network:
+            problem = network_sweep.path_problem(path)
+            if problem:
+                issues.append((src, f"{p}.path", problem))
+        elif not _case.is_reference(path):
             try:
                 _core.override_target(path)
             except _core.SpecError as e:
@@ -136,7 +151,7 @@ def load_sweep(path_or_dict: str | Path | dict[str, Any], force: bool = False) -
         issues.append((src, "chunk", f"{chunk!r}: a number of variants per task, 1 to 100000"))
     indicators = doc.get("indicators")
     if indicators is not None:
-        known = _core.indicator_names()
+        known = list(network_sweep.INDICATORS) if network else _core.indicator_names()
         if not isinstance(indicators, list) or not indicators or not all(isinstance(x, str) for x in indicators):
             issues.append((src, "indicators", "expected a list of summary fields"))
         else:
@@ -460,10 +475,22 @@ def run_sweep(
     parts = out / "parts"
     if parts.exists() and any(parts.glob("part-*.parquet")) and not resume:
         raise SpecError([(str(out), "", "holds results of a sweep already: use --resume to go on, or another folder")])
-    base, names, combos, _ = _prepared(doc, src)
-    indicators = doc.get("indicators") or DEFAULT_INDICATORS
-    size = int(chunk or doc.get("chunk") or 32)
-    _check_fingerprint(out, fingerprint(doc, base, size, indicators))
+    network = doc.get("kind", "train") == "network"
+    if network:
+        from . import network_sweep
+
+        _, names, combos = network_sweep.prepared(doc, src)
+        indicators = doc.get("indicators") or network_sweep.DEFAULT_INDICATORS
+        # a network variant runs for seconds: one per task unless told
+        size = int(chunk or doc.get("chunk") or 1)
+        _check_fingerprint(out, network_sweep.fingerprint(doc, src, size, indicators))
+        runner: Callable[..., dict[str, Any]] = network_sweep.run_chunk
+    else:
+        base, names, combos, _ = _prepared(doc, src)
+        indicators = doc.get("indicators") or DEFAULT_INDICATORS
+        size = int(chunk or doc.get("chunk") or 32)
+        _check_fingerprint(out, fingerprint(doc, base, size, indicators))
+        runner = run_chunk
     parts.mkdir(parents=True, exist_ok=True)
     chunks = [list(range(i, min(i + size, len(combos)))) for i in range(0, len(combos), size)]
     done = {int(p.stem.split("-")[1]) for p in parts.glob("part-*.parquet")}
@@ -482,7 +509,24 @@ def run_sweep(
         say(f"{finished}/{total} variants, {rate:.0f}/s, ETA {eta:.0f} s")
 
     combos_by_id = dict(enumerate(combos))
-    if in_process:
+    if in_process and network:
+        # each variant's run releases the GIL: `workers` threads run chunks side by side, and this
+        # one writes each part as it comes
+        from concurrent.futures import ThreadPoolExecutor, as_completed
+
+        with ThreadPoolExecutor(max_workers=max(1, workers)) as ex:
+            running = {ex.submit(runner, c, doc, src, chunks[c], indicators): c for c in todo}
+            try:
+                for fut in as_completed(running):
+                    c = running[fut]
+                    _write_part(out, c, fut.result(), names, combos_by_id)
+                    report(len(chunks[c]))
+                    if on_chunk:
+                        on_chunk(c)
+            finally:
+                for fut in running:
+                    fut.cancel()
+    elif in_process:
         # one thread runs the core (GIL released, `workers` threads) on one chunk while this one
         # describes the next and writes the last, so that the core does not wait for Python; parts
         # are written in order, by this thread only
@@ -530,7 +574,7 @@ def run_sweep(
         try:
             futures = {}
             for c in todo:
-                futures[client.submit(run_chunk, c, doc, src, chunks[c], indicators, 1, pure=False, retries=3)] = c
+                futures[client.submit(runner, c, doc, src, chunks[c], indicators, 1, pure=False, retries=3)] = c
             for fut in as_completed(list(futures)):
                 c = futures[fut]
                 cols = fut.result()
@@ -551,13 +595,31 @@ def run_sweep(
     return table
 
 
+#: what a sweep's plots show unless its file names indicators
+PLOTTED = {
+    "train": ("energy_pantograph_net_kwh", "wh_per_km"),
+    "network": ("energy_substations_kwh", "peak_power_15min_kw"),
+}
+
+
+def plotted(sweep: dict[str, Any]) -> Sequence[str]:
+    """The indicators a sweep's plots show: the first two it names, else its kind's."""
+    named: Sequence[str] = sweep.get("indicators") or PLOTTED[sweep.get("kind", "train")]
+    return named
+
+
+#: the most lines a sweep plot labels in a legend
+LEGEND_MOST = 12
+
+
 def plot_sweep(
     table: pd.DataFrame,
     names: list[str],
     out_dir: str | Path,
     indicators: Sequence[str] = ("energy_pantograph_net_kwh", "wh_per_km"),
 ) -> list[Path]:
-    """One PNG per numeric axis: the indicators against it (other axes as separate points)."""
+    """One PNG per numeric axis: the indicators against it, one line per combination of the other
+    axes, labelled with their values (without a legend past ``LEGEND_MOST`` lines)."""
     import pandas as pd
 
     from .extras import matplotlib_pyplot
@@ -573,12 +635,20 @@ def plot_sweep(
         x = pd.to_numeric(ok[name], errors="coerce")
         if x.isna().all():
             continue
-        fig, axs = plt.subplots(1, len(indicators), figsize=(5 * len(indicators), 3.6), dpi=120)
+        others = [n for n in names if n != name]
+        groups = list(ok.groupby(others, sort=True, dropna=False)) if others else [((), ok)]
+        fig, axs = plt.subplots(1, len(indicators), figsize=(5.5 * len(indicators), 3.8), dpi=120)
         for ax, ind in zip(axs if len(indicators) > 1 else [axs], indicators):
-            ax.plot(x, ok[ind], "o", ms=3)
+            for key, part in groups:
+                values = key if isinstance(key, tuple) else (key,)
+                label = ", ".join(f"{n} = {v}" for n, v in zip(others, values))
+                order = x[part.index].sort_values().index
+                ax.plot(x[order], part.loc[order, ind], "o-", ms=3, lw=1, label=label or None)
             ax.set_xlabel(name)
             ax.set_ylabel(ind)
             ax.grid(alpha=0.3)
+            if others and len(groups) <= LEGEND_MOST:
+                ax.legend(fontsize=7)
         fig.tight_layout()
         safe = re.sub(r"[^A-Za-z0-9_.-]", "_", name)
         files.append(atomic(Path(out_dir) / f"sweep_{safe}.png", partial(fig.savefig, format="png")))

@@ -47,6 +47,22 @@ def test_the_own_train_runs_on_the_own_line_and_the_measured_trace(tmp_path):
     assert abs(m["distance_km"] - 12.4) < 0.01 and m["smoothing"]["applied"] and out.stat().st_size > 0
 
 
+def test_the_network_study_runs_in_process(tmp_path):
+    out = tmp_path / "network_study"
+    r = cli("sweep", str(EXAMPLES / "network_study.yaml"), "--in-process", "--out", str(out), cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    import pandas as pd
+
+    table = pd.read_csv(out / "results.csv")
+    assert len(table) == 6 and (table["status"] == "ok").all()
+    # the outage: more losses in the conductors and a lower voltage, at every headway
+    for _, pair in table.groupby("services[*].headway"):
+        on, off = (pair[pair["network.substations[4].in_service"] == v].iloc[0] for v in (True, False))
+        assert off["energy_conductor_losses_kwh"] > on["energy_conductor_losses_kwh"]
+        assert off["voltage_min_v"] < on["voltage_min_v"]
+    assert (out / "sweep_services___.headway.png").exists()
+
+
 def test_the_study_runs_in_process(tmp_path):
     r = cli("sweep", str(EXAMPLES / "study.yaml"), "--in-process", "--out", str(tmp_path / "study"), cwd=tmp_path)
     assert r.returncode == 0, r.stderr

@@ -142,7 +142,6 @@ def test_network_run_writes_its_files(tmp_path):
 
 def test_the_network_report_renders_in_headless_chromium(small_run, tmp_path):
     from conftest import render_in_chromium
-
     from railwatt.report.network import write_network_outputs
 
     write_network_outputs(tmp_path, ["html", "png"], small_run)
@@ -278,3 +277,51 @@ def test_a_load_beyond_the_lines_reach_is_reduced_at_low_voltage_not_a_nan():
     assert i["state"] == "low_voltage"
     assert 500.0 < i["voltage_v"] < 600.0
     assert 0.0 < i["accepted_kw"] < 400000.0
+
+
+def test_a_network_sweep_on_dask_gives_what_direct_runs_give(tmp_path):
+    import yaml
+
+    from railwatt.sweep import run_sweep
+
+    (tmp_path / "small.yaml").write_text(yaml.safe_dump(small()))
+    sweep = {
+        "kind": "network",
+        "base": "small.yaml",
+        "axes": [
+            {"path": "services[*].headway", "values": [600, 900]},
+            {"path": "network.substations[4].in_service", "values": [True, False]},
+        ],
+        "indicators": ["energy_substations_kwh", "peak_power_15min_kw"],
+    }
+    (tmp_path / "sweep.yaml").write_text(yaml.safe_dump(sweep))
+    table = run_sweep(tmp_path / "sweep.yaml", tmp_path / "out", workers=2)
+    assert list(table["status"]) == ["ok"] * 4
+    for _, row in table.iterrows():
+        doc = small()
+        for svc in doc["services"]:
+            svc["headway"] = int(row["services[*].headway"])
+        net = dict(network.load_network().doc)
+        net["substations"] = [dict(s) for s in net["substations"]]
+        net["substations"][4]["in_service"] = bool(row["network.substations[4].in_service"])
+        doc["network"] = net
+        s = network.run(doc, timeseries=False).summary
+        assert row["energy_substations_kwh"] == s["energy_substations_kwh"]
+        assert row["peak_power_15min_kw"] == max(x["peak_power_15min_kw"] for x in s["substations"])
+
+
+def test_a_network_sweep_names_its_bad_paths(tmp_path):
+    from railwatt.errors import SpecError
+    from railwatt.sweep import load_sweep, run_sweep
+
+    bad = {"kind": "network", "base": "yizhuang_peak", "axes": [{"path": "nope.x", "values": [1]}]}
+    with pytest.raises(SpecError, match="'nope' is not a field of a network scenario"):
+        load_sweep(bad)
+    bad["axes"] = [{"path": "services[9].headway", "values": [100]}]
+    bad["indicators"] = ["energy_substations_kwh", "wh_per_km"]
+    with pytest.raises(SpecError, match="'wh_per_km' is not a numeric field"):
+        load_sweep(bad)
+    del bad["indicators"]
+    table = run_sweep(bad, tmp_path / "out", in_process=True)
+    assert list(table["status"]) == ["error"]
+    assert "index 9 is past the end (the list has 2 items)" in table["error"][0]
