@@ -10,6 +10,7 @@
 from ._core import __version__
 from .api import compare, load_profile, load_topology, load_track, load_train, plan, run, simulate
 from .errors import SimulationError, SpecError
+from .io.osrd import import_osrd
 from .results import Inputs, PlanResult, RunResult, SimulationResult
 
 __all__ = [
@@ -22,6 +23,7 @@ __all__ = [
     "load_topology",
     "load_track",
     "load_profile",
+    "import_osrd",
     "Inputs",
     "PlanResult",
     "RunResult",

@@ -3,6 +3,7 @@
 from typing import Callable, Optional
 
 __all__ = [
+    "GRAVITY_MPS2",
     "SimulationError",
     "SpecError",
     "__version__",
@@ -19,6 +20,8 @@ __all__ = [
 ]
 
 __version__: str
+#: the gravity the core computes with (weights, gradients, adhesion), m/s2
+GRAVITY_MPS2: float
 
 class SpecError(ValueError):
     """An input is invalid; ``args[1]`` lists (document, path, message)."""

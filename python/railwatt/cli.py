@@ -397,6 +397,21 @@ def _cmd_sweep(a: argparse.Namespace) -> int:
     return 0 if errors == 0 else 1
 
 
+def _cmd_import_osrd(a: argparse.Namespace) -> int:
+    from .io.osrd import import_osrd, write_train
+
+    imported = import_osrd(a.rolling_stock, mode=a.mode, chain=a.chain)
+    for w in imported.warnings:
+        print(f"railwatt: warning: {w}", file=sys.stderr)
+    target = write_train(imported, a.rolling_stock, a.out, a.force)
+    v = imported.train["vehicle"]
+    print(
+        f"imported {imported.train['name']} (mode {imported.mode}, {v['mass_t']:g} t, {v['max_speed_kmh']:.0f} km/h)"
+        f" to {target}: yours to edit; use it with --train {target}"
+    )
+    return 0
+
+
 def _cmd_network_run(a: argparse.Namespace) -> int:
     from . import network
     from .extras import available
@@ -594,6 +609,17 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--chunk", type=int, help="variants per task (default 32)")
     sw.add_argument("--force", action="store_true", help=f"run more than {MAX_VARIANTS:,} variants")
     sw.set_defaults(func=_cmd_sweep)
+    im = sub.add_parser("import", help="read rolling stock from another tool's files")
+    isub = im.add_subparsers(dest="source", required=True)
+    io = isub.add_parser("osrd", help="an OSRD RailJSON rolling stock as a railwatt train")
+    io.add_argument("rolling_stock", help="the RailJSON file (JSON)")
+    io.add_argument("--out", required=True, help="the train file to write (YAML)")
+    io.add_argument("--mode", help="the effort curves' mode, e.g. 25000V (default: the file's electric default)")
+    io.add_argument(
+        "--chain", help="the train whose traction chain it gets: a library name or a file (default: by the mode)"
+    )
+    io.add_argument("--force", action="store_true", help="overwrite an existing file")
+    io.set_defaults(func=_cmd_import_osrd)
     nw = sub.add_parser("network", help="many trains on one DC supply: run them, or solve one snapshot")
     nsub = nw.add_subparsers(dest="action", required=True)
     nr = nsub.add_parser("run", help="run a network scenario: every train planned and stepped with the network")
