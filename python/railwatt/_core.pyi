@@ -8,6 +8,7 @@ __all__ = [
     "SpecError",
     "__version__",
     "batch",
+    "document_schema",
     "indicator_names",
     "load_flow",
     "network_run",
@@ -54,6 +55,10 @@ def network_run(
 ) -> tuple[str, tuple[list[str], bytes], tuple[list[str], bytes], tuple[list[str], bytes]]:
     """network_run(spec_json, progress=None) -> (summary_json, network_table, trains_table,
     voltage_map_table); the progress callable gets (steps done, steps in all) now and then."""
+
+def document_schema(kind: str) -> Optional[str]:
+    """document_schema(kind) -> JSON text of the schema of a document kind (train, topology, track,
+    network), or None when it has none."""
 
 def option_schemas() -> str:
     """The JSON schemas of the simulation options (``options``) and of the planner options (``plan_options``)."""

@@ -397,6 +397,20 @@ def _cmd_sweep(a: argparse.Namespace) -> int:
     return 0 if errors == 0 else 1
 
 
+def _cmd_schema(a: argparse.Namespace) -> int:
+    from .schemas import schema
+
+    text = json.dumps(schema(a.kind), indent=2) + "\n"
+    if a.out:
+        from .io.atomic import atomic
+
+        atomic(Path(a.out), lambda p: Path(p).write_text(text, encoding="utf-8"))
+        print(f"wrote the {a.kind} schema to {a.out}", file=sys.stderr)
+    else:
+        sys.stdout.write(text)
+    return 0
+
+
 def _cmd_import_osrd(a: argparse.Namespace) -> int:
     from .io.osrd import import_osrd, write_train
 
@@ -609,6 +623,12 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--chunk", type=int, help="variants per task (default 32)")
     sw.add_argument("--force", action="store_true", help=f"run more than {MAX_VARIANTS:,} variants")
     sw.set_defaults(func=_cmd_sweep)
+    from .schemas import KINDS as SCHEMA_KINDS
+
+    sc = sub.add_parser("schema", help="the JSON Schema of a document kind, for editors")
+    sc.add_argument("kind", choices=SCHEMA_KINDS)
+    sc.add_argument("--out", help="write it to this file (default: print it)")
+    sc.set_defaults(func=_cmd_schema)
     im = sub.add_parser("import", help="read rolling stock from another tool's files")
     isub = im.add_subparsers(dest="source", required=True)
     io = isub.add_parser("osrd", help="an OSRD RailJSON rolling stock as a railwatt train")

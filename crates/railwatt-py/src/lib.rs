@@ -170,6 +170,12 @@ fn option_schemas() -> String {
     railwatt_core::spec::option_schemas().to_string()
 }
 
+/// document_schema(kind) -> JSON text of the schema of a document kind, or None when it has none.
+#[pyfunction]
+fn document_schema(kind: &str) -> Option<String> {
+    railwatt_core::spec::document_schema(kind).map(|s| s.to_string())
+}
+
 fn profile_from_dict(profile: &Bound<'_, PyDict>) -> PyResult<ProfileSpec> {
     Ok(ProfileSpec {
         time_s: column(profile, "time_s")?.unwrap_or_default(),
@@ -317,6 +323,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(plan_case, m)?)?;
     m.add_function(wrap_pyfunction!(validate_case, m)?)?;
     m.add_function(wrap_pyfunction!(option_schemas, m)?)?;
+    m.add_function(wrap_pyfunction!(document_schema, m)?)?;
     m.add_function(wrap_pyfunction!(override_target, m)?)?;
     m.add_function(wrap_pyfunction!(indicator_names, m)?)?;
     m.add_function(wrap_pyfunction!(validate, m)?)?;

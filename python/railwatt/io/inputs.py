@@ -40,6 +40,10 @@ class Loaded:
     source: str
 
 
+#: the fields of an efficiency given as a workbook (``efficiency: {file: map.xlsx, ...}``)
+WORKBOOK_EFFICIENCY_KEYS = ("file", "sheet", "unit")
+
+
 def load_train(train: str | Path | Mapping[str, Any] | None = None) -> Loaded:
     """A train from a library name, a path or a dict (default: the embedded regional EMU). An
     ``efficiency: {file: map.xlsx, sheet: efficiencymap}`` is replaced by the map in that workbook
@@ -50,10 +54,10 @@ def load_train(train: str | Path | Mapping[str, Any] | None = None) -> Loaded:
     for name, comp in components.items() if isinstance(components, dict) else ():
         eff = comp.get("efficiency") if isinstance(comp, dict) else None
         if isinstance(eff, dict) and "file" in eff:
-            unknown = [k for k in eff if k not in ("file", "sheet", "unit")]
+            unknown = [k for k in eff if k not in WORKBOOK_EFFICIENCY_KEYS]
             if unknown or not isinstance(eff["file"], str):
                 what = (
-                    f"unknown key '{unknown[0]}' (known: file, sheet, unit)"
+                    f"unknown key '{unknown[0]}' (known: {', '.join(WORKBOOK_EFFICIENCY_KEYS)})"
                     if unknown
                     else "file: expected a file name"
                 )

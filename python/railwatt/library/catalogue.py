@@ -94,9 +94,13 @@ def export(entry: Entry, folder: Path, force: bool = False) -> Path:
     if entry.path.suffix == ".xlsx":
         target.write_bytes(entry.path.read_bytes())
         return target
+    from ..schemas import MODELINE, modeline
+
     lines = entry.path.read_text(encoding="utf-8").splitlines(keepends=True)
     if lines and _GENERATED.match(lines[0]):
         lines = lines[1:]
+    # the schema the library file names, as the installed file (the copy lives elsewhere)
+    lines = [modeline(entry.kind.replace(" ", "_"), target) if ln.startswith(MODELINE) else ln for ln in lines]
     use = {
         "scenario": f"railwatt run {target.name}",
         "network": f"railwatt network load-flow {target.name}",
@@ -116,7 +120,11 @@ def _one_line(text: Any) -> str:
 
 
 def _first_comment(path: Path) -> str:
+    from ..schemas import MODELINE
+
     for line in path.read_text(encoding="utf-8").splitlines():
+        if line.startswith(MODELINE):
+            continue  # for editors, not a description
         if line.startswith("#"):
             return line.lstrip("# ").strip()
         if line.strip():

@@ -2,12 +2,13 @@
 //! power, or a 2-D map over normalised load power and normalised motor speed (report 2.3).
 
 use crate::error::Issues;
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// `efficiency: 0.97`, or `{power_pu: [...], values: [...]}`, or
 /// `{power_pu: [...], speed_pu: [...], values: [[...], ...]}` with `values[i][j]` at `power_pu[i]`,
 /// `speed_pu[j]`. Efficiencies lie in (0, 1]; axes are strictly increasing and non-negative.
-#[derive(Debug, Clone, Serialize, PartialEq)]
+#[derive(Debug, Clone, Serialize, PartialEq, JsonSchema)]
 #[serde(untagged)]
 pub enum EfficiencySpec {
     Constant(f64),
@@ -31,14 +32,14 @@ impl<'de> Deserialize<'de> for EfficiencySpec {
     }
 }
 
-#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct CurveSpec {
     pub power_pu: Vec<f64>,
     pub values: Vec<f64>,
 }
 
-#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct MapSpec {
     pub power_pu: Vec<f64>,

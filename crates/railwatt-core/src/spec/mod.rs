@@ -22,6 +22,22 @@ pub use train::{ComponentSpec, EffortSpec, InfrastructureSpec, ResistanceSpec, T
 
 pub use parse::{from_json, from_value, parse_all, Parsed};
 
+/// The document kinds with a schema ([`document_schema`]).
+pub const SCHEMA_KINDS: [&str; 4] = ["train", "topology", "track", "network"];
+
+/// The JSON schema of a document kind (`train`, `topology`, `track` in its YAML/JSON form,
+/// `network`), derived from the structs the core reads it into: what it accepts, field by field.
+pub fn document_schema(kind: &str) -> Option<serde_json::Value> {
+    let schema = match kind {
+        "train" => schemars::schema_for!(TrainSpec),
+        "topology" => schemars::schema_for!(TopologySpec),
+        "track" => schemars::schema_for!(track::TrackSpec),
+        "network" => schemars::schema_for!(network::NetworkSpec),
+        _ => return None,
+    };
+    serde_json::to_value(schema).ok()
+}
+
 /// The JSON schemas of the options of a case (`options`: the simulation's, `plan_options`: the
 /// planner's), from which the front ends take their option names, types, choices and help.
 pub fn option_schemas() -> serde_json::Value {

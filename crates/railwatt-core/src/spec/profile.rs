@@ -2,9 +2,10 @@
 //! Between two samples the acceleration is constant; the attributes of a sample hold until the next.
 
 use crate::error::Issues;
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ProfileSpec {
     pub time_s: Vec<f64>,

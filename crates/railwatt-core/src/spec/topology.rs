@@ -2,9 +2,10 @@
 //! pantograph (root). Each block names the block it `feeds` (toward the supply) and the train
 //! component that gives its data (`data`, defaulting to its `id`).
 
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct TopologySpec {
     pub name: String,
@@ -16,7 +17,7 @@ pub struct TopologySpec {
     pub blocks: Vec<BlockSpec>,
 }
 
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct BlockSpec {
     pub id: String,

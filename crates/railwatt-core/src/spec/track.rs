@@ -4,9 +4,10 @@
 //! name are stations with their timetable.
 
 use crate::error::Issues;
+use schemars::JsonSchema;
 use serde::{Deserialize, Deserializer, Serialize};
 
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct TrackSpec {
     pub name: String,
@@ -15,7 +16,7 @@ pub struct TrackSpec {
     pub rows: Vec<TrackRow>,
 }
 
-#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct TrackRow {
     /// Station name; empty or absent for a plain track point.
@@ -39,11 +40,14 @@ pub struct TrackRow {
     #[serde(default)]
     pub curve_radius_m: Option<f64>,
     #[serde(default, deserialize_with = "flag")]
+    #[schemars(schema_with = "flag_schema")]
     pub tunnel: bool,
     #[serde(default, deserialize_with = "flag")]
+    #[schemars(schema_with = "flag_schema")]
     pub neutral_section: bool,
     /// Absent or 1: under catenary; 0: no catenary (a battery train runs on its storage there).
     #[serde(default, deserialize_with = "opt_flag")]
+    #[schemars(schema_with = "flag_schema")]
     pub electrified: Option<bool>,
     /// The most power the catenary takes back from this point on, kW (report Fig. 33, P_max,cat;
     /// 0: not receptive; absent: the train's `infrastructure.receptivity_kw`).
@@ -58,6 +62,19 @@ fn opt_flag<'de, D: Deserializer<'de>>(d: D) -> Result<Option<bool>, D::Error> {
         return Ok(None);
     }
     flag(v).map(Some).map_err(serde::de::Error::custom)
+}
+
+/// What [`flag`] reads.
+fn flag_schema(_: &mut schemars::SchemaGenerator) -> schemars::Schema {
+    schemars::json_schema!({
+        "description": "a flag: true/false, 1/0 or yes/no (empty: absent)",
+        "anyOf": [
+            {"type": "boolean"},
+            {"type": "null"},
+            {"enum": [0, 1]},
+            {"type": "string", "enum": ["yes", "y", "true", "1", "no", "n", "false", "0", "", "YES", "Yes", "NO", "No", "True", "False", "TRUE", "FALSE", "Y", "N"]}
+        ]
+    })
 }
 
 /// `true`/`false`, `1`/`0` or `yes`/`no`.

@@ -4,10 +4,11 @@
 use super::efficiency::EfficiencySpec;
 use super::topology::{NodeKind, COMPONENT_KINDS};
 use crate::error::Issues;
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct TrainSpec {
     pub name: String,
@@ -25,7 +26,7 @@ pub struct TrainSpec {
     pub infrastructure: InfrastructureSpec,
 }
 
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct VehicleSpec {
     /// Total mass of the train as simulated (tare plus load).
@@ -57,7 +58,7 @@ pub struct VehicleSpec {
 /// Running resistance. `form: davis` is eq. (7), `form: mass_separated` is eq. (8). The tunnel factor
 /// multiplies the aerodynamic term inside tunnels (>= 1; 1 outside), the head wind adds to the speed in
 /// the aerodynamic term.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, JsonSchema)]
 #[serde(tag = "form", rename_all = "snake_case")]
 pub enum ResistanceSpec {
     Davis(DavisSpec),
@@ -65,7 +66,7 @@ pub enum ResistanceSpec {
 }
 
 /// Eq. (7): `c0 + c1 v + c2 (v + v_w)^2 f_t`.
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct DavisSpec {
     pub c0_kn: f64,
@@ -78,7 +79,7 @@ pub struct DavisSpec {
 }
 
 /// Eq. (8): the coefficients separated from the mass.
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct MassSeparatedSpec {
     pub k0_kn: f64,
@@ -109,7 +110,7 @@ impl<'de> Deserialize<'de> for ResistanceSpec {
 /// Curve resistance, eq. (10): `a / (R - b)` per mille of the weight between `min_radius_m` and
 /// `max_radius_m`, the value at `min_radius_m` below it (unless `small_radius_permille` is given), zero
 /// at and above `max_radius_m`. Defaults: Roeckl's a = 650 m, b = 55 m.
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct CurveResistanceSpec {
     #[serde(default = "roeckl_a")]
@@ -146,8 +147,8 @@ impl Default for CurveResistanceSpec {
 /// Effort at the wheel against speed: `form: parametric` is Fig. 14 (constant force up to
 /// v1 = P / F, constant power up to `v2_kmh`, then force falling as 1/v^2), `form: table` a table
 /// interpolated linearly (clamped at its ends).
-#[derive(Debug, Clone, Serialize)]
-#[serde(tag = "form", rename_all = "snake_case")]
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+#[serde(tag = "form", rename_all = "snake_case", deny_unknown_fields)]
 pub enum EffortSpec {
     Parametric {
         max_force_kn: f64,
@@ -192,14 +193,14 @@ impl<'de> Deserialize<'de> for EffortSpec {
     }
 }
 
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct AdhesionSpec {
     pub traction_mu: f64,
     pub braking_mu: f64,
 }
 
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ComfortSpec {
     pub max_acceleration_mps2: f64,
@@ -209,7 +210,7 @@ pub struct ComfortSpec {
 
 /// The per-block parameters of Table 2: number of units, rated power of one unit, efficiency, idle
 /// losses of one unit, cooling demand as a fraction of the block's output power.
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct BlockParams {
     #[serde(default = "one_unit")]
@@ -228,21 +229,21 @@ fn one_unit() -> u32 {
     1
 }
 
-#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum MotorType {
     Induction,
     Synchronous,
 }
 
-#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Semiconductor {
     Si,
     Sic,
 }
 
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SeasonPower {
     pub summer: f64,
@@ -250,7 +251,7 @@ pub struct SeasonPower {
     pub autumn_spring: f64,
 }
 
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct GearboxSpec {
     pub ratio: f64,
@@ -259,7 +260,7 @@ pub struct GearboxSpec {
     pub source: String,
 }
 
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct MotorSpec {
     #[serde(rename = "type")]
@@ -278,7 +279,7 @@ pub struct MotorSpec {
     pub source: String,
 }
 
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct MotorInverterSpec {
     pub semiconductor: Semiconductor,
@@ -293,7 +294,7 @@ pub struct MotorInverterSpec {
     pub source: String,
 }
 
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RheostatSpec {
     pub p_max_kw: f64,
@@ -301,7 +302,7 @@ pub struct RheostatSpec {
     pub source: String,
 }
 
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct AuxiliaryLoadSpec {
     pub power_kw: SeasonPower,
@@ -309,7 +310,7 @@ pub struct AuxiliaryLoadSpec {
     pub source: String,
 }
 
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct OnboardBatteryLoadSpec {
     pub power_kw: f64,
@@ -318,7 +319,7 @@ pub struct OnboardBatteryLoadSpec {
 }
 
 /// A value given as a constant or as a table over state of charge (0..1).
-#[derive(Debug, Clone, Serialize, PartialEq)]
+#[derive(Debug, Clone, Serialize, PartialEq, JsonSchema)]
 #[serde(untagged)]
 pub enum SocCurve {
     Constant(f64),
@@ -382,7 +383,7 @@ impl SocCurve {
 }
 
 /// C17: a battery of `n_series` x `n_parallel` equal cells, series-resistance model (2.5.13).
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct BatterySpec {
     pub n_series: u32,
@@ -410,7 +411,7 @@ pub struct BatterySpec {
 }
 
 /// C20: a double-layer capacitor bank of `n_series` x `n_parallel` equal modules (2.5.14).
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct DlcSpec {
     pub n_series: u32,
@@ -427,7 +428,7 @@ pub struct DlcSpec {
 }
 
 /// One component of the chain, tagged by `kind` (ids of Table 1 in the comments).
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, JsonSchema)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum ComponentSpec {
     /// C04: constant efficiency and a ratio.
@@ -543,7 +544,7 @@ impl ComponentSpec {
     }
 }
 
-#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, JsonSchema)]
 pub enum Supply {
     #[serde(rename = "ac_15kv_16.7hz")]
     Ac15kV,
@@ -564,7 +565,7 @@ impl Supply {
 }
 
 /// C30: the supply system and how much regenerated power the catenary accepts.
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct InfrastructureSpec {
     pub supply: Supply,

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/network_scenario.schema.json
 # One peak hour on the yizhuang_metro line: metro trains both ways every 150 s on a 750 V DC supply.
 name: yizhuang_peak
 description: one peak hour on the yizhuang_metro line, metro_750v trains both ways every 150 s, 750 V DC

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/network.schema.json
 # A 750 V DC supply for the library's yizhuang_metro line (two tracks, third rail); synthetic values.
 name: yizhuang_metro_dc
 description: 750 V DC third-rail supply of the yizhuang_metro line, 10 substations 2.0-3.6 km apart, two tracks

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/scenario.schema.json
 # The embedded default scenario, in the layout of the manual's input workbook (3.2.1).
 general_inputs:
   train: regional_emu_15kv

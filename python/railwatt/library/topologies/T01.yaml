@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/topology.schema.json
 name: T01
 description: >
   Electric traction chain for an AC supply (report Fig. 4): wheel, gearbox, motor, motor inverter,

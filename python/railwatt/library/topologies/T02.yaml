@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/topology.schema.json
 name: T02
 description: >
   Electric traction chain for an AC supply with an e-transformer (report Fig. 5): the e-transformer

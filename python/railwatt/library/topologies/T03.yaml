@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/topology.schema.json
 name: T03
 description: >
   Electric traction chain for a DC supply (report Fig. 6): the line inductor connects the DC link to
