@@ -59,10 +59,17 @@ case "${1:-}" in
     cargo fmt --all --check
     cargo clippy --workspace --all-targets -- -D warnings
     echo "dev.sh: ruff, mypy, stubtest" >&2
-    "$VENV/bin/ruff" check python tests benchmarks scripts
-    "$VENV/bin/ruff" format --check python tests benchmarks scripts
+    "$VENV/bin/ruff" check python tests benchmarks scripts docs
+    "$VENV/bin/ruff" format --check python tests benchmarks scripts docs
     "$VENV/bin/mypy"
     "$VENV/bin/python" -m mypy.stubtest railwatt._core
+    ;;
+  docs)
+    # the documentation site, warnings as errors: its reference pages are generated from the
+    # schemas and the option catalogue (docs/hooks.py), so the package must be built first
+    setup debug
+    "$VENV/bin/python" -m pip install --quiet -r requirements-docs.txt
+    NO_MKDOCS_2_WARNING=1 "$VENV/bin/mkdocs" build --strict --site-dir "${SITE_DIR:-site}"
     ;;
   bench)
     setup release
@@ -99,7 +106,7 @@ case "${1:-}" in
     rm -rf "$W"
     ;;
   *)
-    echo "usage: ./dev.sh demo [run options] | test | lint | bench | wheel" >&2
+    echo "usage: ./dev.sh demo [run options] | test | lint | docs | bench | wheel" >&2
     exit 2
     ;;
 esac

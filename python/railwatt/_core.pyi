@@ -13,6 +13,7 @@ __all__ = [
     "load_flow",
     "network_run",
     "option_schemas",
+    "output_schema",
     "override_target",
     "plan_case",
     "run_case",
@@ -59,6 +60,10 @@ def network_run(
 def document_schema(kind: str) -> Optional[str]:
     """document_schema(kind) -> JSON text of the schema of a document kind (train, topology, track,
     network), or None when it has none."""
+
+def output_schema(kind: str) -> Optional[str]:
+    """output_schema(kind) -> JSON text of the schema of an output (summary, network_summary), with
+    each key's meaning, or None."""
 
 def option_schemas() -> str:
     """The JSON schemas of the simulation options (``options``) and of the planner options (``plan_options``)."""

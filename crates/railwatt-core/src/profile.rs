@@ -25,7 +25,7 @@ pub struct Trajectory {
 }
 
 /// What smoothing did to the speed trace, and what `auto` measured in it.
-#[derive(Debug, Clone, Default, Serialize, PartialEq)]
+#[derive(Debug, Clone, Default, Serialize, PartialEq, schemars::JsonSchema)]
 pub struct SmoothingReport {
     pub applied: bool,
     /// Width of the centred moving window, s (0 when not applied).

@@ -1,6 +1,7 @@
 //! Results of a simulation: one column per signal (a row per time step) and a summary in kWh.
 
 use crate::profile::SmoothingReport;
+use schemars::JsonSchema;
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -30,24 +31,34 @@ impl Columns {
 
 /// Totals of a run. Energies are non-negative magnitudes, except the net pantograph energy
 /// (consumed minus regenerated).
-#[derive(Debug, Clone, Default, Serialize)]
+#[derive(Debug, Clone, Default, Serialize, JsonSchema)]
 pub struct Summary {
+    /// The train's name, the topology it ran with and the season of its auxiliaries.
     pub train: String,
     pub topology: String,
     pub season: String,
+    /// Time steps simulated.
     pub steps: usize,
     pub distance_km: f64,
+    /// Running time, dwells included.
     pub duration_s: f64,
+    /// Drawn from the catenary (positive pantograph power), fed back to it (negative), and the
+    /// difference.
     pub energy_pantograph_consumed_kwh: f64,
     pub energy_pantograph_regenerated_kwh: f64,
     pub energy_pantograph_net_kwh: f64,
+    /// Work of the traction force at the wheel, and of the braking force (magnitude), electrodynamic
+    /// and friction together.
     pub energy_wheel_traction_kwh: f64,
     pub energy_wheel_braking_kwh: f64,
+    /// Braking at the wheel by the motors (into the chain) and by the friction brakes.
     pub energy_electrodynamic_brake_kwh: f64,
     pub energy_friction_brake_kwh: f64,
+    /// Burnt in the braking rheostat (regeneration the catenary and the storage could not take).
     pub energy_rheostat_kwh: f64,
     /// All auxiliary demand: base loads of the season, cooling and on-board battery supply.
     pub energy_auxiliary_kwh: f64,
+    /// Its parts: the season's base load, the cooling of the chain, the on-board battery supply.
     pub energy_auxiliary_base_kwh: f64,
     pub energy_cooling_kwh: f64,
     pub energy_onboard_battery_kwh: f64,
@@ -57,6 +68,7 @@ pub struct Summary {
     pub energy_unserved_unelectrified_kwh: f64,
     /// Losses per block, by block id.
     pub losses_kwh: BTreeMap<String, f64>,
+    /// All blocks' losses together.
     pub losses_total_kwh: f64,
     /// Motor + inverter losses, and what they would be with every traction group on, equally loaded.
     pub traction_losses_kwh: f64,
@@ -66,8 +78,10 @@ pub struct Summary {
     pub wh_per_km: f64,
     /// Net pantograph energy per tonne-km (corrected likewise).
     pub wh_per_tkm: f64,
+    /// Highest drawn and highest fed-back pantograph power (magnitudes).
     pub peak_pantograph_power_kw: f64,
     pub peak_regenerated_power_kw: f64,
+    /// Highest wheel force over the adhesion limit (1: at the limit).
     pub max_adhesion_utilisation: f64,
     /// |E_pantograph - (E_wheel,ED + losses + auxiliaries + rheostat - unserved)| / sum of magnitudes.
     pub energy_balance_residual: f64,
@@ -75,9 +89,11 @@ pub struct Summary {
     pub vehicle_balance_residual: f64,
     /// Steps where the profile asks for more traction than the effort curve and adhesion allow.
     pub traction_limit_exceeded_steps: usize,
+    /// The largest such excess.
     pub max_traction_excess_kn: f64,
     /// Steps where the DC link could not absorb all electrodynamic braking (friction took more).
     pub ed_brake_limited_steps: usize,
+    /// Steps where the cooling loop (cooling power depends on the losses it cools) did not settle.
     pub cooling_unconverged_steps: usize,
     /// Storage: energy in and out at its terminals, the losses inside it (its converter's are in
     /// `losses_kwh`), the change of the stored energy (end less start, `None` without storage), and
@@ -97,8 +113,11 @@ pub struct Summary {
     pub unserved_events: Vec<UnservedEvent>,
     /// The blocks that ran beyond their efficiency map (above its last load point).
     pub overloads: Vec<Overload>,
+    /// What smoothing did to a measured speed trace.
     pub smoothing: SmoothingReport,
+    /// Largest gap between a profile's given positions and those integrated from its speeds.
     pub position_deviation_max_m: Option<f64>,
+    /// Everything the run wants the user to know (limits reached, values assumed).
     pub warnings: Vec<String>,
 }
 
@@ -126,7 +145,7 @@ impl Summary {
     }
 }
 
-#[derive(Debug, Clone, Default, Serialize)]
+#[derive(Debug, Clone, Default, Serialize, JsonSchema)]
 pub struct StorageSummary {
     pub id: String,
     pub soc_start: f64,
@@ -138,14 +157,14 @@ pub struct StorageSummary {
 
 /// A block that ran beyond its efficiency map: in how many steps, and its highest load as a
 /// multiple of its rated power (per unit).
-#[derive(Debug, Clone, Default, Serialize)]
+#[derive(Debug, Clone, Default, Serialize, JsonSchema)]
 pub struct Overload {
     pub id: String,
     pub steps: usize,
     pub peak_load_pu: f64,
 }
 
-#[derive(Debug, Clone, Default, Serialize)]
+#[derive(Debug, Clone, Default, Serialize, JsonSchema)]
 pub struct UnservedEvent {
     pub start_s: f64,
     pub end_s: f64,

@@ -176,6 +176,12 @@ fn document_schema(kind: &str) -> Option<String> {
     railwatt_core::spec::document_schema(kind).map(|s| s.to_string())
 }
 
+/// output_schema(kind) -> JSON text of the schema of an output (summary, network_summary), or None.
+#[pyfunction]
+fn output_schema(kind: &str) -> Option<String> {
+    railwatt_core::spec::output_schema(kind).map(|s| s.to_string())
+}
+
 fn profile_from_dict(profile: &Bound<'_, PyDict>) -> PyResult<ProfileSpec> {
     Ok(ProfileSpec {
         time_s: column(profile, "time_s")?.unwrap_or_default(),
@@ -324,6 +330,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(validate_case, m)?)?;
     m.add_function(wrap_pyfunction!(option_schemas, m)?)?;
     m.add_function(wrap_pyfunction!(document_schema, m)?)?;
+    m.add_function(wrap_pyfunction!(output_schema, m)?)?;
     m.add_function(wrap_pyfunction!(override_target, m)?)?;
     m.add_function(wrap_pyfunction!(indicator_names, m)?)?;
     m.add_function(wrap_pyfunction!(validate, m)?)?;

@@ -67,7 +67,7 @@ pub struct TrainEntry {
     pub departure_s: f64,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize, schemars::JsonSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum Direction {
     /// Toward increasing `distance_km`.
@@ -116,7 +116,7 @@ fn prepare(case: &CaseSpec, direction: Direction, dt: f64) -> Result<Prepared> {
 }
 
 /// One train of the run as it went.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, schemars::JsonSchema)]
 pub struct TrainOut {
     pub id: String,
     pub train: String,
@@ -141,7 +141,7 @@ pub struct TrainOut {
     pub summary: Summary,
 }
 
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, schemars::JsonSchema)]
 pub struct SubstationOut {
     pub name: String,
     pub position_km: f64,
@@ -158,7 +158,7 @@ pub struct SubstationOut {
 }
 
 /// The network's summary (`railwatt network run --json`).
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, schemars::JsonSchema)]
 pub struct NetworkSummary {
     pub network: String,
     pub trains_count: usize,

@@ -38,6 +38,17 @@ pub fn document_schema(kind: &str) -> Option<serde_json::Value> {
     serde_json::to_value(schema).ok()
 }
 
+/// The JSON schema of an output (`summary`: a run's, `network_summary`: a network run's), with
+/// each key's meaning from its documentation: the data dictionary.
+pub fn output_schema(kind: &str) -> Option<serde_json::Value> {
+    let schema = match kind {
+        "summary" => schemars::schema_for!(crate::results::Summary),
+        "network_summary" => schemars::schema_for!(crate::network::NetworkSummary),
+        _ => return None,
+    };
+    serde_json::to_value(schema).ok()
+}
+
 /// The JSON schemas of the options of a case (`options`: the simulation's, `plan_options`: the
 /// planner's), from which the front ends take their option names, types, choices and help.
 pub fn option_schemas() -> serde_json::Value {
