@@ -59,8 +59,8 @@ case "${1:-}" in
     cargo fmt --all --check
     cargo clippy --workspace --all-targets -- -D warnings
     echo "dev.sh: ruff, mypy, stubtest" >&2
-    "$VENV/bin/ruff" check python tests benchmarks scripts docs
-    "$VENV/bin/ruff" format --check python tests benchmarks scripts docs
+    "$VENV/bin/ruff" check python tests benchmarks scripts docs examples
+    "$VENV/bin/ruff" format --check python tests benchmarks scripts docs examples
     "$VENV/bin/mypy"
     "$VENV/bin/python" -m mypy.stubtest railwatt._core
     ;;

@@ -70,3 +70,37 @@ def test_the_study_runs_in_process(tmp_path):
 
     table = pd.read_csv(tmp_path / "study" / "results.csv")
     assert len(table) == 12 and table["energy_pantograph_net_kwh"].notna().all()
+
+
+def test_the_scenario_workbook_runs_as_its_sheets_say(tmp_path):
+    import railwatt
+
+    r = cli("run", str(EXAMPLES / "scenario.xlsx"), "--json", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    s = json.loads(r.stdout)
+    assert (s["train"], s["season"]) == ("metro_750v", "summer")
+    direct = railwatt.run(train="metro_750v", track="yizhuang_metro", mode="coasting", season="summer")
+    assert s["energy_pantograph_net_kwh"] == direct.simulation.summary["energy_pantograph_net_kwh"]
+
+
+@pytest.mark.parametrize(
+    "script, expect",
+    [
+        ("compare_trains.py", ["e-transformer against transformer:", "wrote 4 files to compare_trains"]),
+        ("battery_sizing.py", ["cells in parallel", "limited by"]),
+        ("sweep_plot.py", ["wrote sweep_plot/wh_per_km.png"]),
+    ],
+)
+def test_every_example_script_runs(script, expect, tmp_path):
+    r = subprocess.run(
+        [sys.executable, str(EXAMPLES / script)], capture_output=True, text=True, timeout=600, cwd=tmp_path
+    )
+    assert r.returncode == 0, r.stderr
+    for words in expect:
+        assert words in r.stdout, r.stdout
+    if script == "compare_trains.py":
+        # the breakdown's sum is the delta of the net pantograph energy
+        lines = {ln.split()[0]: ln.split() for ln in r.stdout.splitlines() if ln.strip()}
+        assert float(lines["sum"][1]) == pytest.approx(float(lines["energy_pantograph_net_kwh"][1]), abs=0.011)
+    if script == "sweep_plot.py":
+        assert (tmp_path / "sweep_plot" / "wh_per_km.png").read_bytes()[:4] == b"\x89PNG"
