@@ -25,6 +25,7 @@ nav:
       - Input files: reference/inputs.md
       - Options: reference/options.md
       - Summary keys: reference/summary.md
+      - Time-series signals: reference/signals.md
       - Python API: reference/api.md
       - Decisions: decisions.md
 plugins:

@@ -127,6 +127,24 @@ def options_page() -> str:
     return "\n".join(lines) + "\n"
 
 
+@_page("reference/signals.md")
+def signals_page() -> str:
+    lines = [
+        "# Time-series signals",
+        "",
+        "Generated from the core's data dictionary (a debug build checks every column a run makes",
+        "against it). Units are in the names. In a name, `{block}`, `{dc_link}`, `{load}` and `{storage}`",
+        "stand for the ids of the chain's blocks, DC link, loads and storage units (as the topology",
+        "names them), `{group}` for a traction group's number. Power is positive toward the wheel and",
+        "drawn at the pantograph, negative in regeneration.",
+        "",
+        "| signal | meaning |",
+        "| --- | --- |",
+    ]
+    lines += [f"| `{name}` | {_cell(meaning)} |" for name, meaning in _core.signal_dictionary()]
+    return "\n".join(lines) + "\n"
+
+
 @_page("reference/summary.md")
 def summary_page() -> str:
     lines = [

@@ -17,6 +17,7 @@ __all__ = [
     "override_target",
     "plan_case",
     "run_case",
+    "signal_dictionary",
     "validate",
     "validate_case",
 ]
@@ -64,6 +65,10 @@ def document_schema(kind: str) -> Optional[str]:
 def output_schema(kind: str) -> Optional[str]:
     """output_schema(kind) -> JSON text of the schema of an output (summary, network_summary), with
     each key's meaning, or None."""
+
+def signal_dictionary() -> list[tuple[str, str]]:
+    """signal_dictionary() -> [(name template, meaning)]: every signal a run records; ``{block}``,
+    ``{dc_link}``, ``{load}``, ``{storage}`` and ``{group}`` stand for ids of the chain."""
 
 def option_schemas() -> str:
     """The JSON schemas of the simulation options (``options``) and of the planner options (``plan_options``)."""

@@ -147,3 +147,21 @@ def test_a_schema_line_is_never_taken_for_a_description():
 
     for e in catalogue.entries():
         assert "yaml-language-server" not in e.description, e.name
+
+
+def test_every_signal_of_the_data_dictionary_is_recorded_by_some_library_train():
+    import re
+
+    from railwatt import _core
+
+    columns: set[str] = set()
+    for train, extra in (
+        ("regional_emu_15kv", ["options.load_distribution=true"]),
+        ("battery_emu_15kv", []),
+        ("tram_dlc_750v", []),
+    ):
+        r = railwatt.simulate(train=train, overrides=extra)
+        columns |= set(r.timeseries.columns)
+    for template, meaning in _core.signal_dictionary():
+        pattern = re.compile("^" + re.sub(r"\\\{\w+\\\}", ".+", re.escape(template)) + "$")
+        assert any(pattern.match(c) for c in columns), (template, meaning)

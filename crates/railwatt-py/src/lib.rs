@@ -182,6 +182,12 @@ fn output_schema(kind: &str) -> Option<String> {
     railwatt_core::spec::output_schema(kind).map(|s| s.to_string())
 }
 
+/// signal_dictionary() -> [(name template, meaning)]: every signal a run records.
+#[pyfunction]
+fn signal_dictionary() -> Vec<(String, String)> {
+    railwatt_core::simulate::SIGNALS.iter().map(|(t, m)| (t.to_string(), m.to_string())).collect()
+}
+
 fn profile_from_dict(profile: &Bound<'_, PyDict>) -> PyResult<ProfileSpec> {
     Ok(ProfileSpec {
         time_s: column(profile, "time_s")?.unwrap_or_default(),
@@ -331,6 +337,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(option_schemas, m)?)?;
     m.add_function(wrap_pyfunction!(document_schema, m)?)?;
     m.add_function(wrap_pyfunction!(output_schema, m)?)?;
+    m.add_function(wrap_pyfunction!(signal_dictionary, m)?)?;
     m.add_function(wrap_pyfunction!(override_target, m)?)?;
     m.add_function(wrap_pyfunction!(indicator_names, m)?)?;
     m.add_function(wrap_pyfunction!(validate, m)?)?;

@@ -6,6 +6,7 @@
 mod ledger;
 mod lookahead;
 mod recorder;
+pub use recorder::SIGNALS;
 mod restore;
 
 use crate::chain::{self, Chain};

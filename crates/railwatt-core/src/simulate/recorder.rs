@@ -6,6 +6,85 @@ use crate::chain::{Chain, NodeModel, State};
 use crate::profile::Trajectory;
 use crate::results::Columns;
 
+/// Every signal a run records, with its meaning (units are in the names): the data dictionary.
+/// In a template, `{block}`, `{dc_link}`, `{load}` and `{storage}` stand for the id of a block, the
+/// DC link, a load or a storage unit of the chain, `{group}` for a traction group's number. Power
+/// is positive toward the wheel (drawn at the pantograph), negative in regeneration. A debug build
+/// checks every column it makes against this list.
+pub const SIGNALS: &[(&str, &str)] = &[
+    ("time_s", "time at the step's start"),
+    ("duration_s", "the step's length"),
+    ("position_m", "position at the step's start, along the line"),
+    ("distance_m", "distance covered in the step"),
+    ("speed_start_kmh", "speed at the step's start"),
+    ("speed_end_kmh", "speed at the step's end"),
+    ("speed_kmh", "the step's mean speed (the forces are taken at it)"),
+    ("acceleration_mps2", "the step's constant acceleration"),
+    ("gradient_permille", "gradient: height per track length, per mille (positive uphill)"),
+    ("curve_radius_m", "curve radius (10 000 m or more: straight)"),
+    ("tunnel", "1 in a tunnel"),
+    ("neutral_section", "1 in a neutral section (no power from the catenary)"),
+    ("electrified", "1 under catenary, 0 off the wire"),
+    ("force_wheel_kn", "force at the wheel: inertia + resistance + gradient + curve (negative in braking)"),
+    ("force_inertia_kn", "effective mass times acceleration"),
+    ("force_resistance_kn", "running resistance (zero at standstill)"),
+    ("force_gradient_kn", "gradient force (positive uphill)"),
+    ("force_curve_kn", "curve resistance"),
+    ("force_electrodynamic_kn", "the motors' part of the wheel force (negative in electrodynamic braking)"),
+    ("force_friction_kn", "the friction brakes' part of the wheel force (negative or zero)"),
+    ("force_traction_max_kn", "largest traction force at this speed: the effort curve, capped by adhesion"),
+    ("force_ed_brake_max_kn", "largest electrodynamic braking force at this speed (magnitude)"),
+    ("power_wheel_kw", "power at the wheel: force times mean speed"),
+    ("power_electrodynamic_kw", "the motors' power at the wheel (negative in electrodynamic braking)"),
+    ("power_friction_brake_kw", "power taken by the friction brakes (negative or zero)"),
+    ("adhesion_utilisation", "electrodynamic force over the adhesion limit (1: at the limit)"),
+    ("motor_speed_rpm", "motor speed"),
+    ("motor_torque_nm", "torque of one motor"),
+    ("{block}_p_in_kw", "power at the block's wheel side"),
+    ("{block}_p_out_kw", "power at the block's supply side"),
+    ("{block}_loss_kw", "the block's loss: supply side less wheel side (never negative)"),
+    ("{dc_link}_in_kw", "power into the DC link from the traction side"),
+    ("{dc_link}_out_kw", "power out of the DC link toward the supply"),
+    ("{load}_kw", "an auxiliary load's demand"),
+    ("cooling_kw", "cooling demand of the chain's blocks"),
+    ("auxiliary_kw", "all auxiliary demand"),
+    ("rheostat_kw", "power burnt in the braking rheostat"),
+    ("pantograph_kw", "power at the pantograph: drawn positive, fed back negative"),
+    ("unserved_kw", "demand that could not be served (no catenary, and the storage could not)"),
+    ("active_motors", "motors switched on"),
+    ("group_{group}_power_kw", "power of a traction group (load distribution)"),
+    ("{storage}_power_kw", "the storage's power at the DC link (positive: charging)"),
+    ("{storage}_voltage_v", "the storage's terminal voltage"),
+    ("{storage}_current_a", "the storage's current (positive: charging)"),
+    ("{storage}_soc", "state of charge at the step's end (by charge)"),
+    ("{storage}_soc_by_energy", "state of charge at the step's end (by stored energy)"),
+    ("{storage}_limit", "1 when a limit of the storage (power, current, state of charge) held it"),
+    ("{storage}_internal_loss_kw", "the storage's internal loss"),
+];
+
+/// Whether `name` is a signal of [`SIGNALS`] for the chain `ch` (its ids in the templates).
+fn is_signal(name: &str, ch: &Chain) -> bool {
+    let ids = |kind: &str| -> Vec<String> {
+        match kind {
+            "storage" => ch.storages.iter().map(|u| u.id.clone()).collect(),
+            "group" => (1..=ch.traction.as_ref().map_or(0, |t| t.groups)).map(|g| g.to_string()).collect(),
+            _ => ch
+                .nodes
+                .iter()
+                .filter(|n| match (&n.model, kind) {
+                    (NodeModel::Block(_), "block") | (NodeModel::DcLink, "dc_link") | (NodeModel::Load { .. }, "load") => true,
+                    _ => false,
+                })
+                .map(|n| n.id.clone())
+                .collect(),
+        }
+    };
+    SIGNALS.iter().any(|(t, _)| match (t.find('{'), t.find('}')) {
+        (Some(a), Some(b)) => ids(&t[a + 1..b]).iter().any(|id| name == format!("{}{id}{}", &t[..a], &t[b + 1..])),
+        _ => name == *t,
+    })
+}
+
 /// Column indices of a node's signals.
 struct NodeCols {
     node: usize,
@@ -79,7 +158,10 @@ impl Recorder {
         if !record {
             return Recorder { columns, cols: None };
         }
-        let mut col = |name: String| columns.add(name, n);
+        let mut col = |name: String| {
+            debug_assert!(is_signal(&name, ch), "the signal {name} is not in the data dictionary (SIGNALS)");
+            columns.add(name, n)
+        };
         let (time, dt, pos, ds) = (col("time_s".into()), col("duration_s".into()), col("position_m".into()), col("distance_m".into()));
         let (v0, v1, vm, acc) = (col("speed_start_kmh".into()), col("speed_end_kmh".into()), col("speed_kmh".into()), col("acceleration_mps2".into()));
         let (grad, rad, tun, neu) = (col("gradient_permille".into()), col("curve_radius_m".into()), col("tunnel".into()), col("neutral_section".into()));
