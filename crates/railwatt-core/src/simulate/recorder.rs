@@ -71,10 +71,7 @@ fn is_signal(name: &str, ch: &Chain) -> bool {
             _ => ch
                 .nodes
                 .iter()
-                .filter(|n| match (&n.model, kind) {
-                    (NodeModel::Block(_), "block") | (NodeModel::DcLink, "dc_link") | (NodeModel::Load { .. }, "load") => true,
-                    _ => false,
-                })
+                .filter(|n| matches!((&n.model, kind), (NodeModel::Block(_), "block") | (NodeModel::DcLink, "dc_link") | (NodeModel::Load { .. }, "load")))
                 .map(|n| n.id.clone())
                 .collect(),
         }
