@@ -55,15 +55,30 @@ def figures(result: SimulationResult, plan: PlanResult | None = None) -> list[tu
         )
     f.update_layout(title="Power flows over time", xaxis_title="time [s]", yaxis_title="power [kW]")
     figs.append(("power", f))
-    flows = energy_flows(s)
-    labels = []
+    title = f"Energy flows, kWh (net at the pantograph {s['energy_pantograph_net_kwh']:.1f} kWh)"
+    figs.append(("sankey", sankey_figure(energy_flows(s), title)))
+    if s["storage"]:
+        f = go.Figure()
+        for u in s["storage"]:
+            f.add_scatter(x=ts["time_s"], y=ts[f"{u['id']}_soc"], name=u["id"], mode="lines")
+        f.update_layout(title="State of charge", xaxis_title="time [s]", yaxis_title="SoC [-]")
+        figs.append(("soc", f))
+    return figs
+
+
+def sankey_figure(flows: list[tuple[str, str, float]], title: str, digits: int = 2) -> Any:
+    """A Sankey diagram of (source, target, kWh) flows, its nodes in the order they first appear."""
+    from ..extras import require
+
+    go = require("plotly.graph_objects", "the HTML report")
+    labels: list[str] = []
     for a, b, _ in flows:
         for x in (a, b):
             if x not in labels:
                 labels.append(x)
     f = go.Figure(
         go.Sankey(
-            valueformat=".2f",
+            valueformat=f".{digits}f",
             valuesuffix=" kWh",
             node={"label": labels, "pad": 18},
             link={
@@ -73,15 +88,8 @@ def figures(result: SimulationResult, plan: PlanResult | None = None) -> list[tu
             },
         )
     )
-    f.update_layout(title=f"Energy flows, kWh (net at the pantograph {s['energy_pantograph_net_kwh']:.1f} kWh)")
-    figs.append(("sankey", f))
-    if s["storage"]:
-        f = go.Figure()
-        for u in s["storage"]:
-            f.add_scatter(x=ts["time_s"], y=ts[f"{u['id']}_soc"], name=u["id"], mode="lines")
-        f.update_layout(title="State of charge", xaxis_title="time [s]", yaxis_title="SoC [-]")
-        figs.append(("soc", f))
-    return figs
+    f.update_layout(title=title)
+    return f
 
 
 def write_html(path: str, result: SimulationResult, plan: PlanResult | None, sections: pd.DataFrame) -> None:

@@ -8,6 +8,7 @@ from __future__ import annotations
 import html
 from typing import TYPE_CHECKING, Any
 
+from .html import sankey_figure
 from .network import (
     POWER_COLORS,
     VOLTAGE_LIMITS,
@@ -150,26 +151,7 @@ def figures(result: NetworkRunResult) -> list[tuple[str, Any]]:
         )
         figs.append(("substation-power", f))
 
-    flows = energy_flows(s)
-    labels: list[str] = []
-    for a, b, _ in flows:
-        for x in (a, b):
-            if x not in labels:
-                labels.append(x)
-    f = go.Figure(
-        go.Sankey(
-            valueformat=".1f",
-            valuesuffix=" kWh",
-            node={"label": labels, "pad": 18},
-            link={
-                "source": [labels.index(a) for a, _, _ in flows],
-                "target": [labels.index(b) for _, b, _ in flows],
-                "value": [v for _, _, v in flows],
-            },
-        )
-    )
-    f.update_layout(title="Energy flows of the whole system, kWh")
-    figs.append(("energy-flows", f))
+    figs.append(("energy-flows", sankey_figure(energy_flows(s), "Energy flows of the whole system, kWh", 1)))
     return figs
 
 
