@@ -179,7 +179,8 @@ def run_chunk(
     chunk_id: int, sweep: dict[str, Any], src: str, ids: list[int], names: list[str], threads: int = 1
 ) -> dict[str, Any]:
     """Runs these variants one after the other: the chunk's table as columns, a row per variant
-    (an error row with its message when one fails). ``names``: the indicators."""
+    (an error row with its message when one fails). ``names``: the indicators; ``threads`` is
+    taken for the sweep runner's call and not used (a network run is one thread)."""
     import numpy as np
 
     scen, axes, combos = prepared(sweep, src)
