@@ -86,8 +86,20 @@ def test_timeseries_files_round_trip(default_outputs):
     pq = pd.read_parquet(out / "timeseries.parquet")
     assert len(csv) == len(pq) == sim.summary["steps"]
     assert (pq["pantograph_kw"].to_numpy() == sim.timeseries["pantograph_kw"].to_numpy()).all()
-    for png in ("speed_over_position.png", "power_over_time.png"):
-        assert (out / png).read_bytes()[:4] == b"\x89PNG"
+    for png in ("speed_over_position.png", "power_over_time.png", "energy_flows.png"):
+        data = (out / png).read_bytes()
+        assert data[:4] == b"\x89PNG"
+        # for papers: 300 dpi, so a 10-inch figure is 3000 pixels wide (PNG header, IHDR width)
+        assert int.from_bytes(data[16:20], "big") == 3000, png
+    assert not (out / "state_of_charge.png").exists(), "no storage, no state of charge"
+
+
+def test_a_train_with_storage_gets_its_state_of_charge_plotted(tmp_path):
+    from railwatt.report.plots import write_pngs
+
+    r = run_scenario(load_scenario(), train="battery_emu_15kv")
+    names = [name for name, _ in write_pngs(r.simulation, r.plan)]
+    assert "state_of_charge.png" in names
 
 
 def test_html_report_renders_in_headless_chromium(default_outputs, tmp_path):

@@ -11,16 +11,7 @@ if TYPE_CHECKING:
 
 import html as _html
 
-from .tables import energy_flows
-
-
-def _limit_trace(track: dict[str, Any] | None) -> tuple[list[float], list[float]]:
-    rows = (track or {}).get("rows") or []
-    xs, ys = [], []
-    for a, b in zip(rows, rows[1:]):
-        xs += [a["distance_km"], b["distance_km"]]
-        ys += [a["speed_limit_kmh"]] * 2
-    return xs, ys
+from .tables import energy_flows, planned_track, speed_limit_trace
 
 
 def figures(result: SimulationResult, plan: PlanResult | None = None) -> list[tuple[str, Any]]:
@@ -32,7 +23,7 @@ def figures(result: SimulationResult, plan: PlanResult | None = None) -> list[tu
     figs = []
     f = go.Figure()
     f.add_scatter(x=ts["position_m"] / 1e3, y=ts["speed_kmh"], name="speed", mode="lines")
-    xs, ys = _limit_trace(result.inputs.profile.get("track") if isinstance(result.inputs.profile, dict) else None)
+    xs, ys = speed_limit_trace(planned_track(result))
     if xs:
         f.add_scatter(x=xs, y=ys, name="speed limit", mode="lines", line={"dash": "dash"})
     f.update_layout(title="Speed over position", xaxis_title="position [km]", yaxis_title="speed [km/h]")

@@ -99,6 +99,29 @@ def section_table(result: SimulationResult, plan: PlanResult | None = None) -> p
     return table
 
 
+def planned_track(result: SimulationResult) -> dict[str, Any] | None:
+    """The track a run was planned on (None for a given profile)."""
+    profile = result.inputs.profile
+    track = profile.get("track") if isinstance(profile, dict) else None
+    return track if isinstance(track, dict) else None
+
+
+def speed_limit_trace(track: dict[str, Any] | None) -> tuple[list[float], list[float]]:
+    """The speed limit as steps over position: (km, km/h) pairs, each row's limit to the next."""
+    rows = (track or {}).get("rows") or []
+    xs, ys = [], []
+    for a, b in zip(rows, rows[1:]):
+        xs += [a["distance_km"], b["distance_km"]]
+        ys += [a["speed_limit_kmh"]] * 2
+    return xs, ys
+
+
+def stations(track: dict[str, Any] | None) -> list[tuple[float, str]]:
+    """The stations of a track: (km, name)."""
+    rows = (track or {}).get("rows") or []
+    return [(r["distance_km"], str(r["stop"]).strip()) for r in rows if r.get("stop") and str(r["stop"]).strip()]
+
+
 def energy_flows(summary: dict[str, Any]) -> list[tuple[str, str, float]]:
     """The energy flows (source, target, kWh) from the catenary and the braking wheel, through the
     chain, to the wheel, the losses of every block, the auxiliaries, the rheostat, the storage and
