@@ -3,6 +3,7 @@
 from typing import Callable, Optional
 
 __all__ = [
+    "DOCUMENT_SCHEMA_KINDS",
     "GRAVITY_MPS2",
     "SimulationError",
     "SpecError",
@@ -23,6 +24,8 @@ __all__ = [
 ]
 
 __version__: str
+#: the document kinds whose schema the core derives (``document_schema``)
+DOCUMENT_SCHEMA_KINDS: list[str]
 #: the gravity the core computes with (weights, gradients, adhesion), m/s2
 GRAVITY_MPS2: float
 

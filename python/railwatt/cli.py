@@ -6,6 +6,7 @@ import argparse
 import json
 import sys
 import time
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, Callable
 
@@ -235,8 +236,24 @@ def _cmd_plan(a: argparse.Namespace) -> int:
     return 0
 
 
+def _output_formats(
+    asked: Sequence[str] | None, defaults: Sequence[str], check: Callable[[Sequence[str]], None]
+) -> list[str]:
+    """The formats to write, settled before the run: those asked for, checked (known, and their
+    extras installed); else the defaults whose extras are installed, the others left out and said so."""
+    from .extras import available
+
+    if asked:
+        check(asked)
+        return list(asked)
+    formats, missing = available(list(defaults))
+    for line in missing:
+        print(f"railwatt: note: {line}", file=sys.stderr)
+    return formats
+
+
 def _cmd_run(a: argparse.Namespace) -> int:
-    from .extras import available, check_formats
+    from .extras import check_formats
     from .report import write_outputs
     from .report.writer import DEFAULT_FORMATS
     from .scenario import load_scenario
@@ -250,16 +267,7 @@ def _cmd_run(a: argparse.Namespace) -> int:
         else f"simulating {case.profile.source if case.profile else ''}"
     )
     asked = [f.strip() for f in a.format.split(",")] if a.format else scen.output["formats"]
-    formats = list(asked or DEFAULT_FORMATS)
-    if a.out:
-        # before the run: the formats asked for must be installed; of the defaults, those that are
-        # not are left out, and said so
-        if asked:
-            check_formats(formats)
-        else:
-            formats, missing = available(formats)
-            for line in missing:
-                print(f"railwatt: note: {line}", file=sys.stderr)
+    formats = _output_formats(asked, DEFAULT_FORMATS, check_formats) if a.out else list(asked or DEFAULT_FORMATS)
     say(f"scenario {scen.source}: {what}")
     res = _case.run(case, timeseries=bool(a.out))
     plan, sim = res.plan, res.simulation
@@ -428,18 +436,11 @@ def _cmd_import_osrd(a: argparse.Namespace) -> int:
 
 def _cmd_network_run(a: argparse.Namespace) -> int:
     from . import network
-    from .extras import available
     from .report.network import NETWORK_DEFAULT_FORMATS, check_network_formats, headline_rows, write_network_outputs
 
     say = _progress(a.json)
-    if a.format:
-        formats = [f.strip() for f in a.format.split(",")]
-        check_network_formats(formats)
-    else:
-        # of the defaults, those whose extra is not installed are left out, and said so
-        formats, missing = available(list(NETWORK_DEFAULT_FORMATS))
-        for line in missing:
-            print(f"railwatt: note: {line}", file=sys.stderr)
+    asked = [f.strip() for f in a.format.split(",")] if a.format else None
+    formats = _output_formats(asked, NETWORK_DEFAULT_FORMATS, check_network_formats)
     scen = network.load_network_scenario(a.scenario)
     say(f"network scenario {scen.source}: {len(scen.trains)} trains on {scen.network.source}")
     shown = [-1]

@@ -21,6 +21,7 @@ from . import case as _case
 from .errors import SimulationError, SpecError
 from .io.documents import to_json
 from .io.inputs import Loaded, load_document
+from .io.inputs import beside as _beside
 from .options import Override
 from .results import table
 
@@ -253,19 +254,13 @@ def load_network_scenario(
         issues.append((src, "time_step_s", f"{step!r}: expected a number of seconds"))
     if issues:
         raise SpecError(issues)
-    folder = Path(src).parent if not src.startswith("<") else Path(beside).parent if beside is not None else None
-
-    def found(ref: Any) -> Any:
-        # a file named in the scenario is found beside it
-        if isinstance(ref, str) and folder is not None and (folder / ref).is_file():
-            return folder / ref
-        return ref
-
+    # the files it names are found beside it (a dict's beside the file ``beside``)
+    home = src if not src.startswith("<") else beside
     for tr_run in trains:
-        tr_run.train = found(tr_run.train)
-    network = load_network(found(doc["network"]))
+        tr_run.train = _beside(tr_run.train, home)
+    network = load_network(_beside(doc["network"], home))
     name = str(doc.get("name") or Path(src).stem)
-    return NetworkScenario(name, src, network, found(doc["track"]), overrides, trains, float(step), doc)
+    return NetworkScenario(name, src, network, _beside(doc["track"], home), overrides, trains, float(step), doc)
 
 
 @dataclass

@@ -22,11 +22,11 @@ import copy
 import hashlib
 import json
 import re
-from pathlib import Path
 from typing import Any
 
 from . import network as _network
 from .errors import SimulationError, SpecError
+from .io.inputs import beside
 
 #: what a network sweep gives per variant unless told: the network summary's figures, and the
 #: highest of the substations' own
@@ -127,10 +127,7 @@ def set_path(doc: Any, keys: list[str | int], value: Any, path: str) -> None:
 def base_scenario(sweep: dict[str, Any], src: str) -> _network.NetworkScenario:
     """The sweep's base network scenario (a library name, a file beside the sweep file, or one
     from the working directory)."""
-    base = sweep.get("base")
-    if isinstance(base, str) and not src.startswith("<") and (Path(src).parent / base).is_file():
-        base = str(Path(src).parent / base)
-    return _network.load_network_scenario(base)
+    return _network.load_network_scenario(beside(sweep.get("base"), src))
 
 
 def variant_document(scen: _network.NetworkScenario, names: list[str], combo: tuple[Any, ...]) -> dict[str, Any]:
@@ -138,14 +135,11 @@ def variant_document(scen: _network.NetworkScenario, names: list[str], combo: tu
     networks first, then the rest in the order of the axes."""
     doc = copy.deepcopy(scen.document)
     doc["network"] = copy.deepcopy(scen.network.doc)
-    folder = Path(scen.source).parent if not scen.source.startswith("<") else None
     order = sorted(range(len(names)), key=lambda i: names[i] != "network")
     for i in order:
         value = combo[i]
         if names[i] == "network":
-            if isinstance(value, str) and folder is not None and (folder / value).is_file():
-                value = str(folder / value)
-            value = _network.load_network(value).doc
+            value = _network.load_network(beside(value, scen.source)).doc
         set_path(doc, parse_path(names[i]), value, names[i])
     return doc
 
@@ -189,8 +183,7 @@ def run_chunk(
     for row, vid in enumerate(ids):
         try:
             doc = variant_document(scen, axes, combos[vid])
-            folder = scen.source if not scen.source.startswith("<") else None
-            result = _network.run(_network.load_network_scenario(doc, beside=folder), timeseries=False)
+            result = _network.run(_network.load_network_scenario(doc, beside=scen.source), timeseries=False)
             table[row] = indicators(result.summary, names)
             status.append("ok")
             error.append("")

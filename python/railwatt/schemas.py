@@ -17,7 +17,7 @@ from typing import Any
 from . import _core
 from .errors import SpecError
 
-CORE_KINDS = ("train", "topology", "track", "network")
+CORE_KINDS = tuple(_core.DOCUMENT_SCHEMA_KINDS)
 KINDS = (*CORE_KINDS, "scenario", "sweep", "network_scenario")
 DRAFT = "https://json-schema.org/draft/2020-12/schema"
 #: where the library keeps the schemas (written by scripts/make_schemas.py, checked by a test), and

@@ -603,7 +603,8 @@ PLOTTED = {
 
 
 def plotted(sweep: dict[str, Any]) -> Sequence[str]:
-    """The indicators a sweep's plots show: the first two it names, else its kind's."""
+    """The indicators a sweep's plots show: those it names, else its kind's (the plots draw the
+    first two)."""
     named: Sequence[str] = sweep.get("indicators") or PLOTTED[sweep.get("kind", "train")]
     return named
 

@@ -179,6 +179,15 @@ def test_the_energy_flows_balance_at_every_node(small_run):
     drawn = sum(v for a, b, v in flows if b == "drawing trains")
     net_and_back = sum(t["energy_pantograph_net_kwh"] + t["energy_regenerated_kwh"] for t in trains)
     assert drawn == pytest.approx(net_and_back, rel=1e-12)
+    # the flows from the totals agree with the parts they sum: the substations' own energies, and
+    # the curtailment booked train by train
+    subs = small_run.summary["substations"]
+    grid = sum(v for a, b, v in flows if a == "grid")
+    assert grid == pytest.approx(sum(x["energy_kwh"] + x["energy_fed_back_kwh"] for x in subs), rel=1e-12)
+    losses = sum(v for a, b, v in flows if b == "losses in substations")
+    assert losses == pytest.approx(sum(x["losses_kwh"] for x in subs), rel=1e-12)
+    burnt = sum(v for a, b, v in flows if b == "their rheostats and brakes")
+    assert burnt == pytest.approx(sum(t["curtailed_kwh"] for t in trains), rel=1e-12)
 
 
 def test_the_15_minute_means_are_the_means_of_the_last_15_minutes(small_run):
@@ -197,8 +206,9 @@ def test_a_table_longer_than_a_worksheet_goes_on_in_the_next(small_run, tmp_path
     import openpyxl
 
     from railwatt.report import network as report
+    from railwatt.report import xlsx
 
-    monkeypatch.setattr(report, "SHEET_ROWS", 1001)
+    monkeypatch.setattr(xlsx, "SHEET_ROWS", 1001)
     report.write_network_outputs(tmp_path, ["xlsx"], small_run)
     wb = openpyxl.load_workbook(tmp_path / "network.xlsx", read_only=True)
     parts = [n for n in wb.sheetnames if n == "Trains_timeseries" or n.startswith("Trains_timeseries_")]

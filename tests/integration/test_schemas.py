@@ -165,3 +165,19 @@ def test_every_signal_of_the_data_dictionary_is_recorded_by_some_library_train()
     for template, meaning in _core.signal_dictionary():
         pattern = re.compile("^" + re.sub(r"\\\{\w+\\\}", ".+", re.escape(template)) + "$")
         assert any(pattern.match(c) for c in columns), (template, meaning)
+
+
+@pytest.mark.parametrize("flag", ["Yes", "no", "TRUE", "False", "y", "N", "", "1", 0, True, None, "maybe", "yess", 2])
+def test_a_track_flag_is_refused_by_the_schema_where_the_core_refuses_it(flag):
+    from railwatt import _core
+
+    track = {
+        "name": "t",
+        "rows": [
+            {"stop": "A", "distance_km": 0, "speed_limit_kmh": 80, "departure_s": 0, "tunnel": flag},
+            {"stop": "B", "distance_km": 2, "speed_limit_kmh": 80, "travel_time_s": 120},
+        ],
+    }
+    schema_says = list(validator("track").iter_errors(track))
+    core_says = _core.validate("track", json.dumps(track))
+    assert bool(schema_says) == bool(core_says), (flag, schema_says[:1], core_says[:1])

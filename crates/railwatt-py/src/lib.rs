@@ -348,5 +348,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("SimulationError", m.py().get_type::<SimulationError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("GRAVITY_MPS2", railwatt_core::vehicle::G)?;
+    m.add("DOCUMENT_SCHEMA_KINDS", railwatt_core::spec::SCHEMA_KINDS.to_vec())?;
     Ok(())
 }

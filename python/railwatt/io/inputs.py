@@ -74,16 +74,23 @@ def load_topology(topology: str | Path | Mapping[str, Any]) -> Loaded:
     return load_document("topologies", topology, None, "topology")
 
 
+def beside(ref: Any, source: str | Path | None) -> Any:
+    """A file named in a document is found beside it: ``ref`` as a path in the folder of the file
+    ``source`` where that file exists, else ``ref`` as given (a library name, a path from the
+    working directory, a mapping). A ``source`` that is no file (``<... dict>``, None) has no folder."""
+    if isinstance(ref, (str, Path)) and source is not None and not str(source).startswith("<"):
+        path = Path(source).parent / ref
+        if path.is_file():
+            return path
+    return ref
+
+
 def train_topology(train: Loaded) -> Loaded | None:
     """The topology a train names (``topology: T02`` or a file beside the train), if it names one."""
     name = train.doc.get("topology")
     if not isinstance(name, str) or not name:
         return None
-    if not train.source.startswith("<"):
-        beside = Path(train.source).parent / name
-        if beside.is_file():
-            return load_topology(beside)
-    return load_topology(name)
+    return load_topology(beside(name, train.source))
 
 
 def load_track(track: str | Path | Mapping[str, Any] | None = None) -> Loaded:

@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING, Any, Callable
 
 from ..errors import SpecError
 from ..extras import check_formats
+from . import xlsx
 from .writer import publish
 
 if TYPE_CHECKING:
@@ -24,8 +25,6 @@ if TYPE_CHECKING:
 NETWORK_FORMATS = ("json", "csv", "xlsx", "html", "png")
 #: what `railwatt network run --out` writes unless told (those whose extras are installed)
 NETWORK_DEFAULT_FORMATS = ("json", "csv", "xlsx", "html")
-#: the most rows of one worksheet (Excel's limit, the header row included)
-SHEET_ROWS = 1_048_576
 #: the colours of a train's power, fed back to drawn: grey at zero, so that coasting and standing
 #: trains stay visible
 POWER_COLORS = ("#2166ac", "#b0b0b0", "#b2182b")
@@ -100,6 +99,12 @@ def time_distance_points(trains: pd.DataFrame, start_s: float, step_s: float, mo
     return picked
 
 
+def power_bound(points: pd.DataFrame) -> float:
+    """The colour scale's half-width of a time-distance graph: the largest power drawn or fed
+    back, kW (1 when there is none), so that zero sits in its middle."""
+    return max(float(points["accepted_kw"].abs().max()), 1.0) if len(points) else 1.0
+
+
 def voltage_envelope(voltage_map: pd.DataFrame) -> pd.DataFrame:
     """The lowest and highest voltage over the whole run at each point of each track."""
     env: pd.DataFrame = (
@@ -168,24 +173,16 @@ def _workbook(path: str, result: NetworkRunResult) -> None:
     ws.set_column(0, 0, 40)
     ws.set_column(1, 1, 16)
     ws.set_column(3, 3, 40)
-    envelope = voltage_envelope(result.voltage_map) if len(result.voltage_map) else None
-    for name, df in (("Substations", result.substations()), ("Trains", result.train_table())):
-        ws = wb.add_worksheet(name)
-        ws.write_row(0, 0, list(df.columns), bold)
-        for i, row in enumerate(df.itertuples(index=False), start=1):
-            ws.write_row(i, 0, ["" if v is None else v for v in row])
-    sheets = [("Network", result.network), ("Trains_timeseries", result.trains)]
-    if envelope is not None:
-        sheets.append(("Voltage_envelope", envelope))
+    sheets = [
+        ("Substations", result.substations()),
+        ("Trains", result.train_table()),
+        ("Network", result.network),
+        ("Trains_timeseries", result.trains),
+    ]
+    if len(result.voltage_map):
+        sheets.append(("Voltage_envelope", voltage_envelope(result.voltage_map)))
     for name, df in sheets:
-        cols = [df[c].astype(str).to_numpy() if df[c].dtype == "category" else df[c].to_numpy() for c in df.columns]
-        # a table longer than a sheet goes on in the next ones (Trains_timeseries_2, ...)
-        per_sheet = SHEET_ROWS - 1
-        for part, first in enumerate(range(0, max(len(df), 1), per_sheet)):
-            ws = wb.add_worksheet(name if part == 0 else f"{name}_{part + 1}")
-            ws.write_row(0, 0, list(df.columns), bold)
-            for i in range(first, min(first + per_sheet, len(df))):
-                ws.write_row(i - first + 1, 0, [c[i] for c in cols])
+        xlsx.write_table(wb, name, df, bold)
     _mean_power_chart(wb, result)
     wb.close()
 
@@ -193,7 +190,7 @@ def _workbook(path: str, result: NetworkRunResult) -> None:
 def _mean_power_chart(wb: Any, result: NetworkRunResult) -> None:
     """A chart of each substation's 15-minute mean power, over the Network sheet's columns."""
     df = result.network
-    if not len(df) or len(df) > SHEET_ROWS - 1:
+    if not len(df) or len(df) > xlsx.SHEET_ROWS - 1:
         return
     chart = wb.add_chart({"type": "scatter", "subtype": "straight"})
     time_col = list(df.columns).index("time_s")

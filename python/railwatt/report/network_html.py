@@ -15,6 +15,7 @@ from .network import (
     clock,
     energy_flows,
     headline_rows,
+    power_bound,
     time_distance_points,
     voltage_envelope,
 )
@@ -53,7 +54,7 @@ def figures(result: NetworkRunResult) -> list[tuple[str, Any]]:
 
     # who was where, drawing or feeding back
     pts = time_distance_points(result.trains, s["start_s"], s["time_step_s"], TIME_DISTANCE_POINTS)
-    bound = max(float(pts["accepted_kw"].abs().max()), 1.0) if len(pts) else 1.0
+    bound = power_bound(pts)
     f = go.Figure(
         go.Scattergl(
             x=_times(pts["time_s"]),

@@ -1,4 +1,4 @@
-"""A network run's plots as PNG (matplotlib, no display needed): the time-distance graph, the
+"""A network run's plots as PNG (matplotlib, no display needed, at the papers' resolution): the time-distance graph, the
 voltage map of each track, the voltage envelope along the line and the substations' 15-minute
 mean power; each with a title, labelled axes and units."""
 
@@ -6,7 +6,8 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any, Callable
 
-from .network import POWER_COLORS, VOLTAGE_LIMITS, clock, time_distance_points, voltage_envelope
+from .network import POWER_COLORS, VOLTAGE_LIMITS, clock, power_bound, time_distance_points, voltage_envelope
+from .plots import save_png
 
 if TYPE_CHECKING:
     from ..network import NetworkRunResult
@@ -37,14 +38,12 @@ def network_pngs(result: NetworkRunResult) -> list[tuple[str, Callable[[str], No
     title = f"{result.scenario.name} on {s['network']}"
 
     def save(fig: Any, path: str) -> None:
-        fig.tight_layout()
-        fig.savefig(path, format="png")
-        plt.close(fig)
+        save_png(plt, fig, path)
 
     def time_distance(path: str) -> None:
         pts = time_distance_points(result.trains, s["start_s"], s["time_step_s"], TIME_DISTANCE_POINTS)
-        bound = max(float(pts["accepted_kw"].abs().max()), 1.0) if len(pts) else 1.0
-        fig, ax = plt.subplots(figsize=(12, 5), dpi=150)
+        bound = power_bound(pts)
+        fig, ax = plt.subplots(figsize=(12, 5))
         sc = ax.scatter(
             pts["time_s"], pts["position_km"], c=pts["accepted_kw"], s=0.5, cmap=power_map, vmin=-bound, vmax=bound
         )
@@ -57,7 +56,7 @@ def network_pngs(result: NetworkRunResult) -> list[tuple[str, Callable[[str], No
     def voltage_map(path: str) -> None:
         vmap = result.voltage_map
         tracks = list(vmap["track"].cat.categories)
-        fig, axs = plt.subplots(len(tracks), 1, figsize=(12, 3.2 * len(tracks)), dpi=150, squeeze=False)
+        fig, axs = plt.subplots(len(tracks), 1, figsize=(12, 3.2 * len(tracks)), squeeze=False)
         for ax, track in zip(axs[:, 0], tracks):
             grid = vmap[vmap["track"] == track].pivot(index="position_km", columns="time_s", values="voltage_min_v")
             mesh = ax.pcolormesh(
@@ -77,7 +76,7 @@ def network_pngs(result: NetworkRunResult) -> list[tuple[str, Callable[[str], No
 
     def envelope(path: str) -> None:
         env = voltage_envelope(result.voltage_map)
-        fig, ax = plt.subplots(figsize=(12, 4.5), dpi=150)
+        fig, ax = plt.subplots(figsize=(12, 4.5))
         for track, part in env.groupby("track", observed=True):
             line = ax.plot(part["position_km"], part["voltage_min_v"], lw=1.2, label=f"{track}: lowest")[0]
             ax.plot(
@@ -102,7 +101,7 @@ def network_pngs(result: NetworkRunResult) -> list[tuple[str, Callable[[str], No
 
     def substation_power(path: str) -> None:
         net = result.network
-        fig, ax = plt.subplots(figsize=(12, 5), dpi=150)
+        fig, ax = plt.subplots(figsize=(12, 5))
         for sub in s["substations"]:
             ax.plot(
                 net["time_s"],

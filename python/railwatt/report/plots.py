@@ -14,6 +14,13 @@ if TYPE_CHECKING:
 DPI = 300
 
 
+def save_png(plt: Any, fig: Any, path: str) -> None:
+    """Lays a figure out, writes it as PNG at ``DPI`` and frees it."""
+    fig.tight_layout()
+    fig.savefig(path, format="png", dpi=DPI)
+    plt.close(fig)
+
+
 def write_pngs(result: SimulationResult, plan: PlanResult | None = None) -> list[tuple[str, Callable[[str], None]]]:
     """(file name, writer) pairs; each writer draws to the path it is given."""
     from ..extras import matplotlib_pyplot
@@ -25,9 +32,7 @@ def write_pngs(result: SimulationResult, plan: PlanResult | None = None) -> list
     what = f"{s['train']} ({s['topology']}, {s['season']})"
 
     def save(fig: Any, path: str) -> None:
-        fig.tight_layout()
-        fig.savefig(path, format="png", dpi=DPI)
-        plt.close(fig)
+        save_png(plt, fig, path)
 
     def speed(path: str) -> None:
         fig, ax = plt.subplots(figsize=(10, 4))

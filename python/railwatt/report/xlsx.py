@@ -15,6 +15,24 @@ import json
 
 import yaml
 
+#: the most rows of one worksheet (Excel's limit, the header row included)
+SHEET_ROWS = 1_048_576
+
+
+def write_table(wb: Any, name: str, df: pd.DataFrame, header: Any) -> None:
+    """A table under a header row on the sheet ``name``, written row by row (so that it works in
+    constant-memory mode too); past a sheet's rows it goes on in ``name_2``, ``name_3``, ...: no
+    row is dropped."""
+    cols = [df[c].astype(str).tolist() if df[c].dtype == "category" else df[c].tolist() for c in df.columns]
+    per_sheet = SHEET_ROWS - 1
+    for part, first in enumerate(range(0, max(len(df), 1), per_sheet)):
+        ws = wb.add_worksheet(name if part == 0 else f"{name}_{part + 1}")
+        ws.write_row(0, 0, list(df.columns), header)
+        for i in range(first, min(first + per_sheet, len(df))):
+            ws.write_row(i - first + 1, 0, [c[i] for c in cols])
+        ws.freeze_panes(1, 0)
+
+
 DEFAULT_STANDARD = [
     "time_s",
     "position_m",
@@ -68,16 +86,10 @@ def write_workbook(
         ws.write_row(i, 0, list(row))
     ws.set_column(0, 0, 28)
 
-    def table(name: str, cols: list[str]) -> Any:
-        sheet = wb.add_worksheet(name)
-        sheet.write_row(0, 0, cols, bold)
-        for j, c in enumerate(cols):
-            sheet.write_column(1, j, ts[c].tolist())
-        sheet.freeze_panes(1, 0)
-        return sheet
-
-    ws = table("Standard_Output", std)
-    n = len(ts)
+    write_table(wb, "Standard_Output", ts[std], bold)
+    ws = wb.get_worksheet_by_name("Standard_Output")
+    # the charts draw what the first sheet holds
+    n = min(len(ts), SHEET_ROWS - 1)
     col = {c: j for j, c in enumerate(std)}
 
     def chart(title: str, x: str, ys: Sequence[str], x_title: str, anchor: tuple[int, int]) -> None:
@@ -106,7 +118,7 @@ def write_workbook(
         chart("Power over position", "position_m", powers, "position [m]", (58, c0))
     if soc:
         chart("State of charge over time", "time_s", soc, "time [s]", (77, c0))
-    table("Additional_Outputs", ["time_s"] + extra)
+    write_table(wb, "Additional_Outputs", ts[["time_s", *extra]], bold)
 
     ws = wb.add_worksheet("Inputs")
     ws.write(0, 0, "railwatt version", bold)

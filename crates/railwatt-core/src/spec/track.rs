@@ -72,7 +72,8 @@ fn flag_schema(_: &mut schemars::SchemaGenerator) -> schemars::Schema {
             {"type": "boolean"},
             {"type": "null"},
             {"enum": [0, 1]},
-            {"type": "string", "enum": ["yes", "y", "true", "1", "no", "n", "false", "0", "", "YES", "Yes", "NO", "No", "True", "False", "TRUE", "FALSE", "Y", "N"]}
+            // as `flag` reads them, in any case
+            {"type": "string", "pattern": "^([Yy]([Ee][Ss])?|[Tt][Rr][Uu][Ee]|1|[Nn][Oo]?|[Ff][Aa][Ll][Ss][Ee]|0|)$"}
         ]
     })
 }
