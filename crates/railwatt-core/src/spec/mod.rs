@@ -38,17 +38,6 @@ pub fn document_schema(kind: &str) -> Option<serde_json::Value> {
     serde_json::to_value(schema).ok()
 }
 
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn every_schema_kind_has_its_schema() {
-        for kind in super::SCHEMA_KINDS {
-            assert!(super::document_schema(kind).is_some(), "{kind}");
-        }
-        assert!(super::document_schema("timetable").is_none());
-    }
-}
-
 /// The JSON schema of an output (`summary`: a run's, `network_summary`: a network run's), with
 /// each key's meaning from its documentation: the data dictionary.
 pub fn output_schema(kind: &str) -> Option<serde_json::Value> {
@@ -67,4 +56,15 @@ pub fn option_schemas() -> serde_json::Value {
         "options": schemars::schema_for!(SimulationOptions),
         "plan_options": schemars::schema_for!(plan_options::PlanOptions),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn every_schema_kind_has_its_schema() {
+        for kind in super::SCHEMA_KINDS {
+            assert!(super::document_schema(kind).is_some(), "{kind}");
+        }
+        assert!(super::document_schema("timetable").is_none());
+    }
 }
