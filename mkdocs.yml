@@ -13,7 +13,7 @@ nav:
   - Tutorial: tutorial.md
   - How-to:
       - Compare variants: howto/compare.md
-      - An efficiency workbook: howto/efficiency-workbook.md
+      - The original tool's workbooks: howto/efficiency-workbook.md
       - A measured speed trace: howto/measured-trace.md
       - A battery for a gap in the catenary: howto/battery-gap.md
       - Eco-driving: howto/eco-driving.md

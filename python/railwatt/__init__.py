@@ -10,6 +10,7 @@
 from ._core import __version__
 from .api import compare, load_profile, load_topology, load_track, load_train, plan, run, simulate
 from .errors import SimulationError, SpecError
+from .io.opeus import export_opeus, import_opeus
 from .io.osrd import import_osrd
 from .results import Inputs, PlanResult, RunResult, SimulationResult
 
@@ -24,6 +25,8 @@ __all__ = [
     "load_track",
     "load_profile",
     "import_osrd",
+    "import_opeus",
+    "export_opeus",
     "Inputs",
     "PlanResult",
     "RunResult",

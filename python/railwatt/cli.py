@@ -434,6 +434,33 @@ def _cmd_import_osrd(a: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_import_opeus(a: argparse.Namespace) -> int:
+    from . import __version__
+    from .io.opeus import import_opeus
+    from .io.output import write_train_yaml
+
+    train = import_opeus(a.folder)
+    header = (
+        f"# Imported by railwatt {__version__} from the component workbooks in {Path(a.folder).name}/\n"
+        "# (the original tool's train data layout). This file is yours to edit.\n"
+    )
+    target = write_train_yaml(train, header, a.out, a.force)
+    print(
+        f"imported {train.get('name')} ({len(train['components'])} components) to {target}: "
+        f"use it with --train {target}"
+    )
+    return 0
+
+
+def _cmd_export_opeus(a: argparse.Namespace) -> int:
+    from .io.inputs import load_train
+    from .io.opeus import export_opeus
+
+    files = export_opeus(load_train(a.train).doc, a.out, a.force)
+    print(f"wrote {len(files)} component workbooks to {a.out}: {', '.join(f.name for f in files)}")
+    return 0
+
+
 def _cmd_network_run(a: argparse.Namespace) -> int:
     from . import network
     from .report.network import NETWORK_DEFAULT_FORMATS, check_network_formats, headline_rows, write_network_outputs
@@ -641,6 +668,18 @@ def build_parser() -> argparse.ArgumentParser:
     )
     io.add_argument("--force", action="store_true", help="overwrite an existing file")
     io.set_defaults(func=_cmd_import_osrd)
+    iop = isub.add_parser("opeus", help="a folder of component workbooks (C00_vehicle.xlsx ...) as a railwatt train")
+    iop.add_argument("folder", help="the folder of the train's component workbooks")
+    iop.add_argument("--out", required=True, help="the train file to write (YAML)")
+    iop.add_argument("--force", action="store_true", help="overwrite an existing file")
+    iop.set_defaults(func=_cmd_import_opeus)
+    exp = sub.add_parser("export", help="write a train in another tool's files")
+    esub = exp.add_subparsers(dest="target", required=True)
+    eop = esub.add_parser("opeus", help="a train as a folder of component workbooks, the original tool's layout")
+    eop.add_argument("train", help="a library train or a train file")
+    eop.add_argument("--out", required=True, help="the folder to write")
+    eop.add_argument("--force", action="store_true", help="replace a folder that is not empty")
+    eop.set_defaults(func=_cmd_export_opeus)
     nw = sub.add_parser("network", help="many trains on one DC supply: run them, or solve one snapshot")
     nsub = nw.add_subparsers(dest="action", required=True)
     nr = nsub.add_parser("run", help="run a network scenario: every train planned and stepped with the network")

@@ -16,7 +16,7 @@ from ..errors import SpecError
 from .documents import check_finite, read_document
 from .profile import profile_from_table, read_profile
 from .track import read_track
-from .workbooks import read_efficiency_map
+from .workbooks import read_efficiency
 
 #: the columns of a profile as the core takes them
 PROFILE_COLUMNS = (
@@ -46,8 +46,8 @@ WORKBOOK_EFFICIENCY_KEYS = ("file", "sheet", "unit")
 
 def load_train(train: str | Path | Mapping[str, Any] | None = None) -> Loaded:
     """A train from a library name, a path or a dict (default: the embedded regional EMU). An
-    ``efficiency: {file: map.xlsx, sheet: efficiencymap}`` is replaced by the map in that workbook
-    (a path relative to the train file)."""
+    ``efficiency: {file: map.xlsx, sheet: efficiencymap}`` is replaced by the map (or the 1-D curve,
+    as the sheet's layout says) in that workbook (a path relative to the train file)."""
     loaded = load_document("trains", train, library.DEFAULT_TRAIN, "train")
     base = Path(loaded.source).parent if not loaded.source.startswith("<") else Path.cwd()
     components = loaded.doc.get("components")
@@ -63,7 +63,7 @@ def load_train(train: str | Path | Mapping[str, Any] | None = None) -> Loaded:
                 )
                 raise SpecError([(loaded.source, f"components.{name}.efficiency", what)])
             unit = eff.get("unit")
-            comp["efficiency"] = read_efficiency_map(
+            comp["efficiency"] = read_efficiency(
                 base / eff["file"], str(eff.get("sheet", "efficiencymap")), None if unit is None else str(unit)
             )
     return loaded

@@ -309,18 +309,11 @@ def import_osrd(rolling_stock: str | Path | Mapping[str, Any], mode: str | None 
 
 def write_train(imported: Imported, rolling_stock: str, out: str | Path, force: bool = False) -> Path:
     """Writes an imported train as YAML with a header saying where it came from."""
-    import yaml
-
     from .. import __version__
-    from .atomic import atomic
+    from .output import write_train_yaml
 
-    target = Path(out)
-    if target.exists() and not force:
-        raise SpecError([(str(target), "", "exists already (use --force to overwrite)")])
     header = (
         f"# Imported by railwatt {__version__} from the OSRD RailJSON rolling stock {Path(rolling_stock).name}\n"
         f"# (mode {imported.mode}). This file is yours to edit; where each value comes from: its `source`.\n"
     )
-    body = yaml.safe_dump(imported.train, sort_keys=False, width=100)
-    atomic(target, lambda p: Path(p).write_text(header + body, encoding="utf-8"))
-    return target
+    return write_train_yaml(imported.train, header, out, force)

@@ -1,9 +1,10 @@
-"""Writing tables, atomically (see ``railwatt.io.atomic``)."""
+"""Writing tables and documents, atomically (see ``railwatt.io.atomic``)."""
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from ..errors import SpecError
 from ..extras import require
@@ -37,3 +38,18 @@ def write_table(df: pd.DataFrame, path: str | Path) -> None:
             df.to_parquet(tmp, index=False)
 
     atomic(path, write)
+
+
+def write_train_yaml(train: Mapping[str, Any], header: str, out: str | Path, force: bool = False) -> Path:
+    """Writes a train document as YAML, after ``header`` (comment lines) and the schema line an
+    editor reads; refuses to overwrite an existing file unless ``force``."""
+    import yaml
+
+    from ..schemas import modeline
+
+    target = Path(out)
+    if target.exists() and not force:
+        raise SpecError([(str(target), "", "exists already (use --force to overwrite)")])
+    body = yaml.safe_dump(dict(train), sort_keys=False, width=100, allow_unicode=True)
+    atomic(target, lambda p: Path(p).write_text(header + modeline("train", target) + body, encoding="utf-8"))
+    return target

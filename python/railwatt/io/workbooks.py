@@ -88,34 +88,85 @@ def read_efficiency_map(path: str | Path, sheet: str = "efficiencymap", unit: st
     if issues:
         raise SpecError(issues)
 
-    def scale(xs: list[float]) -> list[float]:
-        percent = unit == "percent" if unit is not None else max(xs) > 1.5
-        return [x / 100.0 for x in xs] if percent else [float(x) for x in xs]
-
-    if unit is not None:
-        eta_scale = 100.0 if unit == "percent" else 1.0
-    else:
-        above = [(r, c) for r, line in enumerate(values) for c, v in enumerate(line) if v > 1.0]
-        if above and len(above) < sum(len(line) for line in values):
-            cells = [_cell(ws, head + 1 + r, 2 + c) for r, c in above[:3]]
-            below = next((r, c) for r, line in enumerate(values) for c, v in enumerate(line) if v <= 1.0)
-            raise SpecError(
-                [
-                    (
-                        f,
-                        sheet,
-                        f"the efficiencies mix per-unit and per-cent values ({', '.join(cells)} "
-                        f"above 1, {_cell(ws, head + 1 + below[0], 2 + below[1])} at most 1): give the "
-                        "unit (efficiency: {file: ..., unit: percent or per_unit})",
-                    )
-                ]
-            )
-        eta_scale = 100.0 if above else 1.0
+    eta_scale = _efficiency_scale(f, ws, sheet, unit, values, head + 1, 2)
     return {
-        "power_pu": scale(powers),
-        "speed_pu": scale([float(s) for s in speeds]),
+        "power_pu": _axis(powers, unit),
+        "speed_pu": _axis([float(s) for s in speeds], unit),
         "values": [[v / eta_scale for v in line] for line in values],
     }
+
+
+def _axis(xs: list[float], unit: str | None) -> list[float]:
+    """An axis in per unit: given in per cent with ``unit == "percent"``, or without a unit when it
+    goes beyond 1.5."""
+    percent = unit == "percent" if unit is not None else max(xs) > 1.5
+    return [x / 100.0 for x in xs] if percent else [float(x) for x in xs]
+
+
+def _efficiency_scale(
+    f: str, ws: Any, sheet: str, unit: str | None, values: list[list[float]], row0: int, col0: int
+) -> float:
+    """100 for efficiencies in per cent, 1 for per unit: as ``unit`` says, else found from the values
+    (all at most 1: per unit; all above: per cent; a mix is an error naming the cells)."""
+    if unit is not None:
+        return 100.0 if unit == "percent" else 1.0
+    above = [(r, c) for r, line in enumerate(values) for c, v in enumerate(line) if v > 1.0]
+    if above and len(above) < sum(len(line) for line in values):
+        cells = [_cell(ws, row0 + r, col0 + c) for r, c in above[:3]]
+        below = next((r, c) for r, line in enumerate(values) for c, v in enumerate(line) if v <= 1.0)
+        raise SpecError(
+            [
+                (
+                    f,
+                    sheet,
+                    f"the efficiencies mix per-unit and per-cent values ({', '.join(cells)} "
+                    f"above 1, {_cell(ws, row0 + below[0], col0 + below[1])} at most 1): give the "
+                    "unit (efficiency: {file: ..., unit: percent or per_unit})",
+                )
+            ]
+        )
+    return 100.0 if above else 1.0
+
+
+def read_efficiency_curve(path: str | Path, sheet: str = "efficiencycurve", unit: str | None = None) -> dict[str, Any]:
+    """A 1-D efficiency curve of a sheet as a spec ``{power_pu, values}``: powers in column A and
+    efficiencies in column B, from the first row with numbers in both (a header row above is
+    skipped) to the first empty row. Units as :func:`read_efficiency_map`."""
+    if unit is not None and unit not in UNITS:
+        raise SpecError([(str(path), "unit", f"{unit!r}: use percent or per_unit")])
+    ws = _open(path, sheet)
+    f = str(path)
+    rows = [tuple(row) + (None,) * (2 - len(row)) for row in ws.iter_rows(min_col=1, max_col=2, values_only=True)]
+    first = next((r for r, row in enumerate(rows, start=1) if _num(row[0]) and _num(row[1])), None)
+    if first is None:
+        raise SpecError([(f, sheet, "no rows of powers (column A) and efficiencies (column B) found")])
+    powers: list[float] = []
+    values: list[float] = []
+    issues: list[tuple[str, str, str]] = []
+    for r in range(first, len(rows) + 1):
+        p, v = rows[r - 1][:2]
+        if p is None and v is None:
+            break
+        for c, x, what in ((1, p, "the power of this row"), (2, v, "an efficiency")):
+            if not _num(x):
+                issues.append((f, _cell(ws, r, c), f"{x!r} is not a number ({what})"))
+        if _num(p) and _num(v):
+            powers.append(float(p))
+            values.append(float(v))
+    if issues:
+        raise SpecError(issues)
+    eta_scale = _efficiency_scale(f, ws, sheet, unit, [[v] for v in values], first, 2)
+    return {"power_pu": _axis(powers, unit), "values": [v / eta_scale for v in values]}
+
+
+def read_efficiency(path: str | Path, sheet: str, unit: str | None = None) -> dict[str, Any]:
+    """An efficiency sheet, map or curve as its layout says: a row with two or more numbers from
+    column B on is a map's speeds, else the sheet is a curve (columns A and B)."""
+    ws = _open(path, sheet)
+    is_map = any(
+        sum(1 for v in row[1:] if _num(v)) >= 2 for row in ws.iter_rows(min_row=1, max_row=50, values_only=True)
+    )
+    return (read_efficiency_map if is_map else read_efficiency_curve)(path, sheet, unit)
 
 
 SCENARIO_SHEETS = {
