@@ -77,6 +77,7 @@ case "${1:-}" in
     "$VENV/bin/python" benchmarks/bench_simulate.py
     "$VENV/bin/python" benchmarks/bench_sweep.py
     "$VENV/bin/python" benchmarks/bench_long_profile.py
+    "$VENV/bin/python" benchmarks/bench_reports.py
     ;;
   wheel)
     # the abi3 wheel, installed into a fresh environment with no Rust on PATH: the core install

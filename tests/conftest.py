@@ -78,3 +78,59 @@ def render_in_chromium(page, shot):
     console = [ln for ln in r.stderr.splitlines() if ":CONSOLE" in ln and "GL Driver Message" not in ln]
     assert not console, console
     assert shot.exists() and shot.stat().st_size > 20_000
+
+
+_LAYOUT_SCRIPT = """<script>
+window.addEventListener('load', () => setTimeout(() => {
+  const W = document.documentElement.clientWidth;
+  const wide = [...document.querySelectorAll('body *')]
+    .filter(e => e.getBoundingClientRect().right > W + 1)
+    .map(e => e.tagName + (e.id ? '#' + e.id : '') + '.' + (e.getAttribute('class') || '')).slice(0, 20);
+  const text = e => [...e.childNodes].filter(n => !(n.nodeType === 1 && n.classList.contains('u')))
+    .map(n => n.textContent).join('').trim();
+  const heads = [...document.querySelectorAll('th, .card .l')].map(text);
+  const pre = document.createElement('pre');
+  pre.id = 'railwatt-layout';
+  pre.textContent = JSON.stringify({width: W, wide: wide, heads: heads});
+  document.body.appendChild(pre);
+}, 1500));
+</script>"""
+
+
+def layout_in_chromium(page, tmp_path, width=1400):
+    """A page's layout as headless Chromium lays it out at ``width`` px: ``wide``, the elements
+    that reach past the page's width, and ``heads``, the text of every table header and card label
+    (without its unit). Skips where Chromium is missing, except in CI."""
+    import json
+    import re
+
+    browser = shutil.which("chromium") or shutil.which("chromium-browser")
+    if browser is None:
+        if os.environ.get("CI"):
+            pytest.fail("chromium is not installed (dev.sh test installs it as root)")
+        pytest.skip("chromium is not installed")
+    probe = tmp_path / f"layout-{page.name}"
+    probe.write_text(page.read_text().replace("</body>", _LAYOUT_SCRIPT + "</body>"))
+    r = subprocess.run(
+        [
+            browser,
+            "--headless=new",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--enable-unsafe-swiftshader",
+            "--hide-scrollbars",
+            "--host-resolver-rules=MAP * ~NOTFOUND",
+            "--virtual-time-budget=10000",
+            f"--window-size={width},2000",
+            "--dump-dom",
+            probe.as_uri(),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=180,
+    )
+    m = re.search(r'<pre id="railwatt-layout">(.*?)</pre>', r.stdout, re.S)
+    assert m, f"the page did not report its layout: {r.stderr[-2000:]}"
+    import html
+
+    return json.loads(html.unescape(m.group(1)))

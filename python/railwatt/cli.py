@@ -18,35 +18,37 @@ from .io.output import check_table_path, write_table
 
 
 def _summary_text(s: dict[str, Any], sources: dict[str, str]) -> str:
+    from .labels import label, words
+
     lines: list[str] = []
     add = lines.append
     add(f"railwatt {s['train']} on {sources['profile']}")
     add(f"  topology {s['topology']}, season {s['season']}, {s['steps']} steps")
     add(f"  distance {s['distance_km']:.2f} km in {s['duration_s']:.0f} s")
     add("")
-    add("  energy                                   kWh")
-    rows = [
-        ("pantograph, consumed", "energy_pantograph_consumed_kwh"),
-        ("pantograph, regenerated", "energy_pantograph_regenerated_kwh"),
-        ("pantograph, net", "energy_pantograph_net_kwh"),
-        ("  net, storage brought back", "energy_pantograph_net_corrected_kwh"),
-        ("unserved (no catenary)", "energy_unserved_kwh"),
-        ("wheel, traction", "energy_wheel_traction_kwh"),
-        ("wheel, braking", "energy_wheel_braking_kwh"),
-        ("  electrodynamic brake", "energy_electrodynamic_brake_kwh"),
-        ("  friction brake", "energy_friction_brake_kwh"),
-        ("rheostat", "energy_rheostat_kwh"),
-        ("auxiliaries (base, cooling, on-board)", "energy_auxiliary_kwh"),
-        ("losses in the chain", "losses_total_kwh"),
-        ("  of which motors and inverters", "traction_losses_kwh"),
-    ]
-    for label, key in rows:
+    add(f"  {'energy':<52} kWh")
+    keys = (
+        "energy_pantograph_consumed_kwh",
+        "energy_pantograph_regenerated_kwh",
+        "energy_pantograph_net_kwh",
+        "energy_pantograph_net_corrected_kwh",
+        "energy_unserved_kwh",
+        "energy_wheel_traction_kwh",
+        "energy_wheel_braking_kwh",
+        "energy_electrodynamic_brake_kwh",
+        "energy_friction_brake_kwh",
+        "energy_rheostat_kwh",
+        "energy_auxiliary_kwh",
+        "losses_total_kwh",
+        "traction_losses_kwh",
+    )
+    for key in keys:
         if s[key] is not None and (key != "energy_unserved_kwh" or s[key] > 0):
-            add(f"  {label:<38} {s[key]:10.2f}")
+            add(f"  {label(key):<52} {s[key]:10.2f}")
     add("")
-    add("  losses per block                         kWh")
+    add(f"  {'losses per block':<52} kWh")
     for k, v in sorted(s["losses_kwh"].items(), key=lambda kv: -kv[1]):
-        add(f"  {k:<38} {v:10.2f}")
+        add(f"  {words(k):<52} {v:10.2f}")
     add("")
     if s["soc_start"] is not None:
         add(
@@ -273,7 +275,7 @@ def _cmd_run(a: argparse.Namespace) -> int:
     plan, sim = res.plan, res.simulation
     say(f"simulated {sim.summary['steps']} steps")
     if a.out:
-        files = write_outputs(a.out, formats, sim, plan, scen, progress=say)
+        files = write_outputs(a.out, formats, sim, plan, scen, progress=say, xlsx_time_step_s=a.xlsx_time_step)
         say(f"wrote {len(files)} files to {a.out}")
     if a.json:
         out = dict(sim.summary)
@@ -295,11 +297,11 @@ def _comparison_text(d: dict[str, Any]) -> str:
     lines = [f"railwatt comparison against {base}", ""]
     for v in d["variants"][1:]:
         lines.append(f"  {v['name']} - {base}")
-        for key, label, unit in HEADLINE:
+        for key, name, unit in HEADLINE:
             delta, pct = v["delta"].get(key), v["delta_percent"].get(key)
             if delta is not None:
                 lines.append(
-                    f"    {label:<40} {delta:+12.3f} {unit:<6}" + (f" ({pct:+.2f} %)" if pct is not None else "")
+                    f"    {name:<52} {delta:+12.3f} {unit:<6}" + (f" ({pct:+.2f} %)" if pct is not None else "")
                 )
         lines.append("    where the net difference comes from (kWh):")
         for term, x in v["breakdown_kwh"].items():
@@ -600,6 +602,12 @@ def build_parser() -> argparse.ArgumentParser:
     rn.add_argument("scenario", nargs="?", help="scenario file or library name (default: the embedded default)")
     _documents(rn, profile=True, track=True, run=True)
     rn.add_argument("--out", help="write the outputs into this folder")
+    rn.add_argument(
+        "--xlsx-time-step",
+        type=float,
+        metavar="S",
+        help="the workbook's time series on a grid of S seconds (default: the scenario's, else 1; 0: every step)",
+    )
     rn.add_argument(
         "--format",
         help="comma-separated: xlsx,html,csv,parquet,json,png (default: the scenario's, else xlsx,html,csv,json)",

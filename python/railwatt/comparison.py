@@ -19,17 +19,19 @@ from . import case as _case
 from .errors import SpecError
 from .io.atomic import atomic
 from .io.output import write_table
-from .results import RunResult
+from .labels import heading, label, unit, words
+from .results import RunResult, derived_figures
 
-# the figures a comparison leads with, and their labels
-HEADLINE = (
-    ("energy_pantograph_net_kwh", "net pantograph energy", "kWh"),
-    ("energy_pantograph_net_corrected_kwh", "net, storage brought back", "kWh"),
-    ("wh_per_km", "net per km", "Wh/km"),
-    ("regenerated_share", "regenerated share of the energy drawn", ""),
-    ("peak_pantograph_power_kw", "peak pantograph power", "kW"),
-    ("duration_s", "running time", "s"),
+# the figures a comparison leads with (labels and units from the label table)
+HEADLINE_KEYS = (
+    "energy_pantograph_net_kwh",
+    "energy_pantograph_net_corrected_kwh",
+    "wh_per_km",
+    "regenerated_share",
+    "peak_pantograph_power_kw",
+    "duration_s",
 )
+HEADLINE = tuple((k, label(k), unit(k)) for k in HEADLINE_KEYS)
 FORMATS = ("json", "csv", "xlsx", "html")
 
 
@@ -43,8 +45,7 @@ class Variant:
     @property
     def summary(self) -> dict[str, Any]:
         s = dict(self.result.simulation.summary)
-        drawn = s["energy_pantograph_consumed_kwh"]
-        s["regenerated_share"] = s["energy_pantograph_regenerated_kwh"] / drawn if drawn > 0 else 0.0
+        s.update(derived_figures(s))
         return s
 
 
@@ -120,8 +121,8 @@ class Comparison:
         to the baseline, absolute and in per cent."""
         d = self.to_dict()
         rows = []
-        for key, label, unit in HEADLINE:
-            row: dict[str, Any] = {"figure": label, "unit": unit}
+        for key, name, u in HEADLINE:
+            row: dict[str, Any] = {"figure": name, "unit": u}
             for v in d["variants"]:
                 row[v["name"]] = v["summary"].get(key)
             for v in d["variants"][1:]:
@@ -153,16 +154,33 @@ class Comparison:
         base = self.baseline.name
         rows = []
         for b in blocks:
-            row: dict[str, Any] = {"block": b, **{n: x.get(b, 0.0) for n, x in per.items()}}
+            row: dict[str, Any] = {"block": words(b), **{n: x.get(b, 0.0) for n, x in per.items()}}
             for n in list(per)[1:]:
                 row[f"{n} - {base}"] = per[n].get(b, 0.0) - per[base].get(b, 0.0)
             rows.append(row)
         table: pd.DataFrame = pd.DataFrame(rows)
         return table
 
+    def sections(self) -> pd.DataFrame:
+        """The net pantograph energy per section side by side, kWh, with each variant's difference to
+        the baseline; sections are matched by their place on the line (a variant on another line
+        with another number of sections gets no column)."""
+        from .report.tables import section_table
+
+        tables = {v.name: section_table(v.result.simulation, v.result.plan) for v in self.variants}
+        base = self.baseline.name
+        rows: pd.DataFrame = tables[base][["section"]].rename(columns={"section": "Section"})
+        key = "energy_pantograph_net_kwh"
+        for n, t in tables.items():
+            if len(t) == len(rows):
+                rows[n] = t[key].to_numpy()
+        for n in [n for n in tables if n != base and n in rows]:
+            rows[f"{n} - {base}"] = rows[n] - rows[base]
+        return rows
+
     def write(self, out_dir: str | Path, formats: Sequence[str] = FORMATS) -> list[Path]:
         """Writes the comparison into ``out_dir`` (each file atomically): ``comparison.json``,
-        ``comparison.csv`` (the headline), ``comparison.xlsx`` (headline, breakdown, losses) and
+        ``comparison.csv`` (the headline), ``comparison.xlsx`` (headline, breakdown, losses, sections) and
         ``comparison.html``."""
         check_formats(formats)
         out = Path(out_dir)
@@ -172,7 +190,12 @@ class Comparison:
             return lambda tmp: Path(tmp).write_text(body)
 
         def workbook(tmp: str) -> None:
-            sheets = {"Headline": self.headline(), "Breakdown": self.breakdown(), "Losses": self.losses()}
+            sheets = {
+                "Headline": self.headline(),
+                "Breakdown": self.breakdown(),
+                "Losses": self.losses(),
+                "Sections": self.sections(),
+            }
             with pd.ExcelWriter(tmp, engine="xlsxwriter") as xl:
                 for name, df in sheets.items():
                     df.to_excel(xl, sheet_name=name, index=False)
@@ -224,26 +247,32 @@ def _html(c: Comparison) -> str:
     go = require("plotly.graph_objects", "the HTML comparison")
 
     def table(df: pd.DataFrame) -> str:
-        return df.to_html(index=False, float_format=lambda x: f"{x:.3f}", border=0, na_rep="")
+        df = df.rename(columns={"figure": "Figure", "unit": "Unit", "term": "Term", "block": "Block"})
+        return df.to_html(index=False, float_format=lambda x: f"{x:,.3f}", border=0, na_rep="")
 
     parts: list[str] = []
-    for title, column, unit in (("Speed", "speed_kmh", "km/h"), ("Pantograph power", "pantograph_kw", "kW")):
+    for column in ("speed_kmh", "pantograph_kw"):
         f = go.Figure()
         for v in c.variants:
             ts = v.result.simulation.timeseries
             f.add_scatter(x=ts["position_m"] / 1e3, y=ts[column], name=v.name, mode="lines")
-        f.update_layout(title=title, xaxis_title="position [km]", yaxis_title=f"{title.lower()} [{unit}]")
-        parts.append(f.to_html(full_html=False, include_plotlyjs=not parts))
+        f.update_layout(
+            title=f"{label(column)} over the line", xaxis_title="Position [km]", yaxis_title=heading(column)
+        )
+        parts.append(f.to_html(full_html=False, include_plotlyjs=not parts, default_width="100%"))
     names = ", ".join(html.escape(v.name) for v in c.variants)
     return f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>railwatt comparison: {names}</title>
-<style>body{{font-family:sans-serif;margin:2em;max-width:1400px}} table{{border-collapse:collapse}}
-th,td{{padding:2px 8px;text-align:right;border-bottom:1px solid #ddd}}</style></head><body>
+<style>body{{font-family:system-ui,sans-serif;margin:2em auto;max-width:1320px;padding:0 1em}}
+table{{border-collapse:collapse;margin:0.5em 0 1.5em}} th{{background:#f4f4f4}}
+th,td{{padding:3px 8px;text-align:right;border-bottom:1px solid #ddd;font-variant-numeric:tabular-nums}}
+td:first-child{{text-align:left;white-space:nowrap}}</style></head><body>
 <h1>railwatt comparison: {names}</h1>
 <p>Baseline: {html.escape(c.baseline.name)}. Differences are variant less baseline.</p>
 <h2>Headline</h2>{table(c.headline())}
 <h2>Where the difference comes from (kWh)</h2>{table(c.breakdown())}
 <h2>Losses per block (kWh)</h2>{table(c.losses())}
+<h2>Net energy at the pantograph per section (kWh)</h2>{table(c.sections())}
 {"".join(parts)}
 </body></html>
 """

@@ -94,3 +94,10 @@ def plan_result(
         sm = table(*samples, drive_col="drive")
         sm.insert(3, "speed_kmh", sm["speed_mps"] * 3.6)
     return PlanResult(st, pd.DataFrame(summary["sections"]), summary, sm)
+
+
+def derived_figures(summary: dict[str, Any]) -> dict[str, Any]:
+    """Figures the reports and comparisons add to a run's summary, from it: ``regenerated_share``,
+    the energy fed back at the pantograph over the energy drawn there."""
+    drawn = summary["energy_pantograph_consumed_kwh"]
+    return {"regenerated_share": summary["energy_pantograph_regenerated_kwh"] / drawn if drawn > 0 else 0.0}

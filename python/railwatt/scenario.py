@@ -20,7 +20,7 @@ from .options import Override
 from .results import RunResult
 
 SECTIONS = ("general_inputs", "topology_specification", "output_specification")
-OUTPUT_FIELDS = ("standard_output", "formats")
+OUTPUT_FIELDS = ("standard_output", "formats", "xlsx_time_step_s")
 
 
 @dataclass

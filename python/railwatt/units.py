@@ -7,8 +7,6 @@ from __future__ import annotations
 #: name suffix -> unit as a person writes it; the longest matching suffix wins
 SUFFIX_UNITS: dict[str, str] = {
     "_kwh": "kWh",
-    "_wh_per_km": "Wh/km",
-    "_wh_per_tkm": "Wh/(t km)",
     "_kw": "kW",
     "_w": "W",
     "_kn": "kN",
@@ -44,7 +42,7 @@ SUFFIX_UNITS: dict[str, str] = {
 }
 
 #: names whose unit is not their suffix
-NAMED_UNITS = {"cell_v_min": "V", "cell_v_max": "V"}
+NAMED_UNITS = {"cell_v_min": "V", "cell_v_max": "V", "wh_per_km": "Wh/km", "wh_per_tkm": "Wh/(t km)"}
 
 _BY_LENGTH = sorted(SUFFIX_UNITS, key=len, reverse=True)
 

@@ -49,7 +49,7 @@ def test_simulate_json_has_the_documented_keys():
 def test_simulate_prints_a_readable_summary():
     r = railwatt("simulate")
     assert r.returncode == 0, r.stderr
-    assert "pantograph, net" in r.stdout and "Wh/km" in r.stdout and "transformer" in r.stdout
+    assert "Net energy at the pantograph" in r.stdout and "Wh/km" in r.stdout and "transformer" in r.stdout
 
 
 def test_options_topology_season_train_profile(tmp_path):

@@ -11,6 +11,7 @@ import openpyxl
 import pytest
 
 import railwatt
+from railwatt.labels import label
 
 ETR = "regional_emu_15kv_etransformer"
 ARGS = ["--train", ETR, "--variant", "switch-off:options.partial_switch_off=true"]
@@ -64,16 +65,24 @@ def test_the_files_hold_the_same_figures(compared):
     d, out = compared
     assert json.loads((out / "comparison.json").read_text()) == d
     wb = openpyxl.load_workbook(out / "comparison.xlsx", read_only=True)
-    assert wb.sheetnames == ["Headline", "Breakdown", "Losses"]
+    assert wb.sheetnames == ["Headline", "Breakdown", "Losses", "Sections"]
     rows = [[c.value for c in row] for row in wb["Headline"].iter_rows()]
-    header, net = rows[0], next(r for r in rows if r[0] == "net pantograph energy")
+    header, net = rows[0], next(r for r in rows if r[0] == label("energy_pantograph_net_kwh"))
     col = header.index(f"{ETR} - baseline")
     assert net[col] == d["variants"][1]["delta"]["energy_pantograph_net_kwh"]
     total = next(r for r in wb["Breakdown"].iter_rows(values_only=True) if r[0] == "total")
     assert total[1] == pytest.approx(d["variants"][1]["delta"]["energy_pantograph_net_kwh"], abs=1e-9)
+    sections = [r for r in wb["Sections"].iter_rows(values_only=True)]
+    etr_col = sections[0].index(ETR)
+    assert sum(r[etr_col] for r in sections[1:]) == pytest.approx(
+        d["variants"][1]["summary"]["energy_pantograph_net_kwh"], rel=1e-9
+    )
     html = (out / "comparison.html").read_text()
     assert "Where the difference comes from" in html and ETR in html
-    assert "net pantograph energy" in (out / "comparison.csv").read_text()
+    # the page prints the JSON's figures: the net difference and the breakdown's total
+    delta = d["variants"][1]["delta"]["energy_pantograph_net_kwh"]
+    assert f"{delta:,.3f}" in html and f"{sum(d['variants'][1]['breakdown_kwh'].values()):,.3f}" in html
+    assert label("energy_pantograph_net_kwh") in (out / "comparison.csv").read_text()
 
 
 def test_the_api_gives_what_the_command_gives(compared):

@@ -11,6 +11,7 @@ import pytest
 
 import railwatt
 from conftest import assert_balanced, edited_track
+from railwatt.labels import label
 
 BATTERY = "battery_emu_15kv"
 
@@ -162,7 +163,7 @@ def test_the_workbook_carries_the_warnings(tmp_path):
     write_outputs(tmp_path, ("xlsx",), r.simulation, plan=r.plan)
     wb = openpyxl.load_workbook(tmp_path / "results.xlsx", read_only=True)
     rows = [tuple(c.value for c in row) for row in wb["Summary"].iter_rows()]
-    warnings = [row[1] for row in rows if row[0] == "warning"]
+    warnings = [row[1] for row in rows if row[0] == "Warnings"]
     assert warnings == r.simulation.summary["warnings"] and any("went from 0.800" in w for w in warnings)
     quantities = {row[0] for row in rows}
-    assert {"energy pantograph net corrected", "energy storage change"} <= quantities
+    assert {label("energy_pantograph_net_corrected_kwh"), label("energy_storage_change_kwh")} <= quantities

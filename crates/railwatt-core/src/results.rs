@@ -119,6 +119,17 @@ pub struct Summary {
     pub position_deviation_max_m: Option<f64>,
     /// Everything the run wants the user to know (limits reached, values assumed).
     pub warnings: Vec<String>,
+    /// The chain as this run compiled it (storage branches and auxiliaries where the options put
+    /// them), from the wheel side: what the energy-flow diagrams are drawn on.
+    pub chain: Vec<ChainNode>,
+}
+
+/// One node of the compiled chain: its id, its kind and the node it feeds (none: the pantograph).
+#[derive(Debug, Clone, Default, Serialize, JsonSchema)]
+pub struct ChainNode {
+    pub id: String,
+    pub kind: String,
+    pub feeds: Option<String>,
 }
 
 impl Summary {

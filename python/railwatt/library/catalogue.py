@@ -72,7 +72,7 @@ def describe(kind: str, name: str, path: Path) -> Entry:
         e.description = _one_line(doc.get("description") or _first_comment(path))
         e.source = _one_line(doc.get("source", ""))
         e.figures = {
-            "trains": _train,
+            "trains": train_figures,
             "topologies": _topology,
             "scenarios": _scenario,
             "networks": _network,
@@ -149,7 +149,9 @@ def _readme_row(path: Path) -> tuple[str, str]:
     return "", ""
 
 
-def _train(doc: dict[str, Any]) -> dict[str, Any]:
+def train_figures(doc: dict[str, Any]) -> dict[str, Any]:
+    """A train's key figures: mass, length, speed, peak traction power (the effort curve's), supply,
+    topology, storage."""
     v = doc.get("vehicle", {})
     effort = v.get("traction_effort", {})
     if effort.get("form") == "parametric":

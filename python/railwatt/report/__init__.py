@@ -1,6 +1,7 @@
 """Results people can read: summary and section tables, Excel workbook, HTML report, plots."""
 
-from .tables import energy_flows, section_table, summary_table
+from .flows import chain_flows
+from .tables import section_table, summary_table
 from .writer import FORMATS, write_outputs
 
-__all__ = ["summary_table", "section_table", "energy_flows", "write_outputs", "FORMATS"]
+__all__ = ["summary_table", "section_table", "chain_flows", "write_outputs", "FORMATS"]

@@ -32,8 +32,11 @@ def write_outputs(
     plan: PlanResult | None = None,
     scenario: Scenario | None = None,
     progress: Callable[[str], None] | None = None,
+    xlsx_time_step_s: float | None = None,
 ) -> list[Path]:
-    """Writes the requested formats; returns the files written. The files are made in a hidden
+    """Writes the requested formats; returns the files written. ``xlsx_time_step_s``: the time
+    series' grid in the workbook (the command's, else the scenario's ``output_specification``, else
+    1 s; 0: the steps themselves). The files are made in a hidden
     staging folder inside ``out_dir``; only when all are complete are the files of the run that
     wrote the folder before (named by its manifest) removed and the new ones moved in, the manifest
     naming them last. An interrupted run leaves the previous run whole (and its staging folder,
@@ -58,6 +61,7 @@ def write_outputs(
         "options": result.inputs.options,
     }
     standard = scenario.output.get("standard_output") if scenario else None
+    step = xlsx_step(xlsx_time_step_s, scenario)
     if scenario is not None and standard:
         signals = list(result.timeseries.columns)
         missing = [
@@ -82,7 +86,7 @@ def write_outputs(
     def workbook(p: str) -> None:
         from .xlsx import write_workbook
 
-        write_workbook(p, result, plan, summary, sections, inputs, standard)
+        write_workbook(p, result, plan, summary, sections, inputs, standard, step, say)
 
     files: list[tuple[str, Callable[[str], object]]] = []
     for fmt in formats:
@@ -104,6 +108,22 @@ def write_outputs(
 
             files += list(write_pngs(result, plan))
     return publish(out, files, result.inputs.sources, say)
+
+
+#: the workbook's time grid when neither the command nor the scenario gives one, s
+XLSX_TIME_STEP_S = 1.0
+
+
+def xlsx_step(given: float | None, scenario: Scenario | None) -> float:
+    """The workbook's time grid: as given, else the scenario's, else ``XLSX_TIME_STEP_S``; checked."""
+    where, value = "--xlsx-time-step", given
+    if value is None and scenario is not None and scenario.output.get("xlsx_time_step_s") is not None:
+        where, value = f"{scenario.source}: output_specification.xlsx_time_step_s", scenario.output["xlsx_time_step_s"]
+    if value is None:
+        return XLSX_TIME_STEP_S
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not value >= 0 or value == float("inf"):
+        raise SpecError([(where, "", f"{value!r}: give a time step in seconds (0: the steps themselves)")])
+    return float(value)
 
 
 def publish(

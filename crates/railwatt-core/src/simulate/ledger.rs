@@ -337,6 +337,11 @@ impl Summary {
         let scale_v = l.w_abs + de_kin.abs() + l.w_grad.abs() + l.w_res + l.w_curve;
         s.vehicle_balance_residual = if scale_v > 0.0 { (l.w_wheel - rhs_v).abs() / scale_v } else { 0.0 };
         s.warnings = warnings(&s, distance);
+        s.chain = ch
+            .nodes
+            .iter()
+            .map(|n| crate::results::ChainNode { id: n.id.clone(), kind: n.kind.name().to_string(), feeds: n.parent.map(|p| ch.nodes[p].id.clone()) })
+            .collect();
         s
     }
 }
