@@ -139,10 +139,11 @@ class Comparison:
         names = [v["name"] for v in d["variants"][1:]]
         keys = _terms(*(v["breakdown_kwh"] for v in d["variants"][1:]))
         rows = [
-            {"term": k, **{n: v["breakdown_kwh"].get(k, 0.0) for n, v in zip(names, d["variants"][1:])}} for k in keys
+            {"term": _term_label(k), **{n: v["breakdown_kwh"].get(k, 0.0) for n, v in zip(names, d["variants"][1:])}}
+            for k in keys
         ]
         rows.append(
-            {"term": "total", **{n: sum(v["breakdown_kwh"].values()) for n, v in zip(names, d["variants"][1:])}}
+            {"term": "Total", **{n: sum(v["breakdown_kwh"].values()) for n, v in zip(names, d["variants"][1:])}}
         )
         table: pd.DataFrame = pd.DataFrame(rows)
         return table
@@ -222,6 +223,13 @@ def check_formats(formats: Sequence[str]) -> None:
     check_extras(formats)
 
 
+def _term_label(term: str) -> str:
+    """A balance term as people read it: ``losses: motor_inverter`` -> "Losses: motor inverter"."""
+    if term.startswith("losses: "):
+        return f"Losses: {words(term[len('losses: ') :])}"
+    return term[:1].upper() + term[1:]
+
+
 def _terms(*maps: Mapping[str, float]) -> list[str]:
     """The balance terms of the maps in the order of :func:`breakdown_kwh`, every block's losses
     together (a block one variant has and another has not included)."""
@@ -264,7 +272,8 @@ def _html(c: Comparison) -> str:
     return f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>railwatt comparison: {names}</title>
 <style>body{{font-family:system-ui,sans-serif;margin:2em auto;max-width:1320px;padding:0 1em}}
-table{{border-collapse:collapse;margin:0.5em 0 1.5em}} th{{background:#f4f4f4}}
+table{{border-collapse:collapse;margin:0.5em 0 1.5em}}
+th{{background:#f4f4f4;overflow-wrap:anywhere;max-width:10em;vertical-align:bottom}}
 th,td{{padding:3px 8px;text-align:right;border-bottom:1px solid #ddd;font-variant-numeric:tabular-nums}}
 td:first-child{{text-align:left;white-space:nowrap}}</style></head><body>
 <h1>railwatt comparison: {names}</h1>

@@ -70,7 +70,7 @@ def test_the_files_hold_the_same_figures(compared):
     header, net = rows[0], next(r for r in rows if r[0] == label("energy_pantograph_net_kwh"))
     col = header.index(f"{ETR} - baseline")
     assert net[col] == d["variants"][1]["delta"]["energy_pantograph_net_kwh"]
-    total = next(r for r in wb["Breakdown"].iter_rows(values_only=True) if r[0] == "total")
+    total = next(r for r in wb["Breakdown"].iter_rows(values_only=True) if r[0] == "Total")
     assert total[1] == pytest.approx(d["variants"][1]["delta"]["energy_pantograph_net_kwh"], abs=1e-9)
     sections = [r for r in wb["Sections"].iter_rows(values_only=True)]
     etr_col = sections[0].index(ETR)
@@ -111,3 +111,19 @@ def test_bad_comparisons_are_refused_before_any_run(args, message):
     assert r.returncode == 2, r.stderr
     assert message in r.stderr
     assert "variant 1 of" not in r.stderr
+
+
+def test_the_comparison_page_fits_and_speaks_in_labels(compared, tmp_path):
+    from conftest import layout_in_chromium
+    from railwatt import labels
+
+    d, out = compared
+    layout = layout_in_chromium(out / "comparison.html", tmp_path)
+    assert not layout["wide"], layout["wide"]
+    names = [v["name"] for v in d["variants"]]
+    heads = layout["heads"]
+    assert len(heads) > 10
+    known = set(labels.LABELS.values()) | set(labels.PAGE_WORDS)
+    # a variant's name is the one header that is not a text of the label table
+    unknown = [h for h in heads if h not in known and not any(n in h for n in names)]
+    assert not unknown, unknown
