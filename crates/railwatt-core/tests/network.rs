@@ -311,3 +311,52 @@ fn a_reversed_track_is_the_same_line_the_other_way() {
         assert_eq!((a.distance_km, a.speed_limit_kmh, a.height_m, a.tunnel), (b.distance_km, b.speed_limit_kmh, b.height_m, b.tunnel));
     }
 }
+
+/// Two tracks, three diode substations 3 km apart, each limited to 1 MW (1212 A at 825 V).
+fn limited_substations() -> Network {
+    network(json!({
+        "name": "limited", "system": "dc", "nominal_voltage_v": 750.0, "max_voltage_v": 900.0, "min_voltage_v": 500.0,
+        "low_voltage_threshold_v": 600.0,
+        "tracks": [
+            {"name": "up", "contact_ohm_per_km": 0.03, "rail_ohm_per_km": 0.03},
+            {"name": "down", "contact_ohm_per_km": 0.03, "rail_ohm_per_km": 0.03},
+        ],
+        "substations": (0..3).map(|i| json!({
+            "name": format!("s{i}"), "position_km": 3.0 * i as f64, "no_load_voltage_v": 825.0,
+            "internal_resistance_ohm": 0.03, "type": "diode", "max_power_kw": 1000.0,
+        })).collect::<Vec<_>>(),
+    }))
+}
+
+#[test]
+fn a_load_past_the_fold_of_limited_substations_is_found_at_low_voltage() {
+    // two trains beside the middle substation ask 2.5 MW: past the fold of the full-voltage answer
+    // (the middle one saturates, the outer ones are 3 km away), so the search must find the
+    // answer where the trains draw less, below the threshold
+    let net = limited_substations();
+    let loads = [Load { track: 0, x_m: 2927.0, power_w: 1.35e6 }, Load { track: 1, x_m: 2597.0, power_w: 1.17e6 }];
+    let flow = net.solve(&loads).expect("an answer at low voltage");
+    let i_max = 1.0e6 / 825.0;
+    // every element on its own characteristic: each substation at its limit or on (E - U) / R, ...
+    for s in &flow.substations {
+        let natural = (825.0 - s.voltage_v - 0.03 * s.current_a) / 0.03;
+        assert!(s.current_a <= i_max * (1.0 + 1e-12), "{} A above the limit", s.current_a);
+        assert!(close(s.current_a, i_max, 1e-9) || natural.abs() < 1e-6, "{s:?}");
+    }
+    // ... each train on the low-voltage law P (U - 500) / 100, and drawing less than it asks
+    let mut any_low = false;
+    for (l, load) in flow.loads.iter().zip(&loads) {
+        let law = if l.voltage_v >= 600.0 { load.power_w } else { load.power_w * (l.voltage_v - 500.0) / 100.0 };
+        assert!(close(l.current_a * l.voltage_v, law, 1e-9), "{l:?}");
+        any_low |= l.state == LoadState::LowVoltage;
+        assert!(l.voltage_v > 500.0 && l.voltage_v < 825.0);
+    }
+    assert!(any_low);
+    // what the substations give is what the trains take and the conductors lose
+    let given: f64 = flow.substations.iter().map(|s| s.power_w).sum();
+    let taken: f64 = flow.loads.iter().map(|l| l.accepted_w).sum();
+    assert!(close(given, taken + flow.conductor_loss_w(), 1e-9), "{given} vs {taken} + {}", flow.conductor_loss_w());
+    let currents: f64 = flow.substations.iter().map(|s| s.current_a).sum();
+    let trains: f64 = flow.loads.iter().map(|l| l.current_a).sum();
+    assert!(close(currents, trains, 1e-9));
+}

@@ -14,8 +14,9 @@
 //! power a result): the voltage-source model of Jabr & Džafić (IEEE TPWRS 33(1), 2018). Which
 //! trains are held is an active set, corrected after each solve. A substation is a monotone
 //! characteristic: `(E - U) / R` within its limits, nothing back through a diode. Newton's method
-//! (damped, with a continuation in the load if it fails from the flat start) solves each set of
-//! held trains. The unknowns are ordered along the line, so the Jacobian is banded and each solve
+//! (damped, with a continuation in the load if it fails from the flat start, and from inside the
+//! low-voltage band where the continuation meets the fold of the full-voltage answer) solves each
+//! set of held trains. The unknowns are ordered along the line, so the Jacobian is banded and each solve
 //! costs time linear in the number of sites.
 
 use super::band::Band;
@@ -466,6 +467,11 @@ impl Circuit {
     /// nominal voltage.
     fn flat_start(&self, net: &Network, loads: &[Load]) -> Vec<f64> {
         let e = net.substations.iter().filter(|s| s.in_service).map(|s| s.e_v).fold(net.nominal_v, f64::max);
+        self.start_at(net, loads, e)
+    }
+
+    /// Every contact node at `e`, the rails at 0, each train's current what it draws at `e`.
+    fn start_at(&self, net: &Network, loads: &[Load], e: f64) -> Vec<f64> {
         let mut x = vec![0.0; self.n];
         for &(a, b, _, contact) in &self.branches {
             if contact {
@@ -475,7 +481,8 @@ impl Circuit {
         }
         for (k, l) in loads.iter().enumerate() {
             x[self.load_nodes[k].0] = e;
-            x[self.load_j[k]] = l.power_w / e;
+            let p = if l.power_w > 0.0 { net.drawable(l.power_w, e).0 } else { l.power_w };
+            x[self.load_j[k]] = p / e;
         }
         for &(p, _) in &self.sub_nodes {
             x[p] = e;
@@ -587,12 +594,39 @@ impl Circuit {
                 Outcome::Failed => {
                     step *= 0.5;
                     if step < 1e-4 {
-                        return Outcome::Failed;
+                        return self.newton_low(net, loads, curtailed, x, iterations);
                     }
                 }
             }
         }
         Outcome::Converged
+    }
+
+    /// Newton's method from a start inside the low-voltage band, where the continuation in the load
+    /// lost the full-voltage answer at its fold (two neighbouring substations at their limits, say):
+    /// past the fold the only answers have the trains drawing less, below the threshold, and the
+    /// low-voltage law always leaves one there, since a train draws nothing at the minimum voltage.
+    fn newton_low(&self, net: &Network, loads: &[Load], curtailed: &[bool], x: &mut Vec<f64>, iterations: &mut usize) -> Outcome {
+        if net.threshold_v <= net.min_v {
+            return Outcome::Failed;
+        }
+        let mut best = Outcome::Failed;
+        for share in [0.5, 0.25, 0.75, 0.1, 0.9] {
+            let u = net.min_v + share * (net.threshold_v - net.min_v);
+            let mut trial = self.start_at(net, loads, u);
+            match self.newton_at(net, loads, curtailed, 1.0, &mut trial, iterations) {
+                Outcome::Converged => {
+                    *x = trial;
+                    return Outcome::Converged;
+                }
+                Outcome::Overvoltage => {
+                    *x = trial;
+                    best = Outcome::Overvoltage;
+                }
+                Outcome::Failed => {}
+            }
+        }
+        best
     }
 
     /// Newton's method at load scale `lambda`. Each step takes the Jacobian at `x`, damped until
