@@ -104,6 +104,26 @@ def test_an_outage_moves_the_feeding_to_the_neighbours():
     assert out["network_balance_residual"] <= 1e-9
 
 
+def test_an_outage_costs_the_substations_energy_not_the_trains():
+    # trains the line cannot feed are slowed, not starved: with a substation out, the others give
+    # more (longer feeding, more loss), and every train still gets what its chain draws
+    peak = network.load_network_scenario().document
+    doc = {**peak, "services": [dict(s, headway=120) for s in peak["services"]]}
+    net = dict(network.load_network().doc)
+    net["substations"] = [dict(s) for s in net["substations"]]
+    base = network.run(dict(doc, network=net), timeseries=False).summary
+    net["substations"][4]["in_service"] = False
+    out = network.run(dict(doc, network=net), timeseries=False).summary
+    assert out["energy_substations_kwh"] > base["energy_substations_kwh"]
+    assert out["energy_conductor_losses_kwh"] > base["energy_conductor_losses_kwh"]
+    for s in (base, out):
+        assert s["network_balance_residual"] <= 1e-9
+        for t in s["trains"]:
+            own = t["summary"]["energy_pantograph_net_kwh"]
+            assert t["energy_pantograph_net_kwh"] + t["low_voltage_unserved_kwh"] == pytest.approx(own, rel=1e-6)
+            assert t["delayed_s"] is None or t["delayed_s"] >= 0.0
+
+
 def test_network_run_writes_its_files(tmp_path):
     out = tmp_path / "out"
     doc = tmp_path / "small.yaml"

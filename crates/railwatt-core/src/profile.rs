@@ -212,6 +212,33 @@ impl Trajectory {
         })
     }
 
+    /// Keeps the first `len` samples.
+    pub fn truncate(&mut self, len: usize) {
+        self.time_s.truncate(len);
+        self.speed_mps.truncate(len);
+        self.position_m.truncate(len);
+        self.gradient_permille.truncate(len);
+        self.curve_radius_m.truncate(len);
+        self.tunnel.truncate(len);
+        self.neutral_section.truncate(len);
+        self.electrified.truncate(len);
+        self.receptivity_w.truncate(len);
+    }
+
+    /// Adds a sample at time `t`, speed `v` and position `x`, with the track attributes of
+    /// `from`'s sample `at`.
+    pub fn push(&mut self, t: f64, v: f64, x: f64, from: &Trajectory, at: usize) {
+        self.time_s.push(t);
+        self.speed_mps.push(v);
+        self.position_m.push(x);
+        self.gradient_permille.push(from.gradient_permille[at]);
+        self.curve_radius_m.push(from.curve_radius_m[at]);
+        self.tunnel.push(from.tunnel[at]);
+        self.neutral_section.push(from.neutral_section[at]);
+        self.electrified.push(from.electrified[at]);
+        self.receptivity_w.push(from.receptivity_w[at]);
+    }
+
     pub fn steps(&self) -> usize {
         self.time_s.len().saturating_sub(1)
     }

@@ -360,3 +360,26 @@ fn a_load_past_the_fold_of_limited_substations_is_found_at_low_voltage() {
     let trains: f64 = flow.loads.iter().map(|l| l.current_a).sum();
     assert!(close(currents, trains, 1e-9));
 }
+
+#[test]
+fn trains_held_at_one_site_share_what_the_line_takes() {
+    // two braking trains at one point (one just behind the other) and a motoring one that takes
+    // part of their energy: both are held at the maximum voltage, and the line takes from each in
+    // proportion to what it offers
+    let net = two_substations(4.0, "diode");
+    let loads = [
+        Load { track: 0, x_m: 1000.0, power_w: -0.9e6 },
+        Load { track: 0, x_m: 1000.0 + 1e-4, power_w: -0.3e6 },
+        Load { track: 0, x_m: 3000.0, power_w: 0.5e6 },
+    ];
+    let flow = net.solve(&loads).unwrap();
+    let (a, b) = (&flow.loads[0], &flow.loads[1]);
+    assert_eq!((a.state, b.state), (LoadState::Curtailed, LoadState::Curtailed));
+    assert!(close(a.voltage_v, 900.0, 1e-12) && close(b.voltage_v, 900.0, 1e-12));
+    assert!(close(a.accepted_w / b.accepted_w, 3.0, 1e-12), "{} / {}", a.accepted_w, b.accepted_w);
+    // the motoring train takes it all and more: what the held ones give plus the substations
+    let given: f64 = flow.substations.iter().map(|s| s.power_w).sum();
+    let taken: f64 = flow.loads.iter().map(|l| l.accepted_w).sum();
+    assert!(close(given, taken + flow.conductor_loss_w(), 1e-9));
+    assert!(close(flow.loads[2].accepted_w, 0.5e6, 1e-12));
+}

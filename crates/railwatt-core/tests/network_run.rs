@@ -174,11 +174,86 @@ proptest! {
         for t in &s.trains {
             prop_assert!(t.summary.energy_balance_residual <= 1e-9);
             prop_assert!(t.summary.vehicle_balance_residual <= 1e-9);
-            // the line's books and the train's agree on what it drew, but for what low voltage denied it
-            prop_assert!((t.energy_pantograph_net_kwh + t.low_voltage_shortfall_kwh - t.summary.energy_pantograph_net_kwh).abs() <= 1e-6 * (1.0 + t.summary.energy_pantograph_consumed_kwh),
+            // the line's books and the train's agree on what it drew (a train the line slows down
+            // draws what the line gives), but for what its chain asked beyond that even coasting
+            prop_assert!((t.energy_pantograph_net_kwh + t.low_voltage_unserved_kwh - t.summary.energy_pantograph_net_kwh).abs() <= 1e-6 * (1.0 + t.summary.energy_pantograph_consumed_kwh),
                 "line {} train {} curtailed {}", t.energy_pantograph_net_kwh, t.summary.energy_pantograph_net_kwh, t.curtailed_kwh);
             prop_assert!(t.curtailed_kwh >= 0.0);
         }
         prop_assert!(s.voltage_max_v <= 900.0 * (1.0 + 1e-9));
     }
+}
+
+#[test]
+fn a_train_the_line_cannot_feed_drives_slower_and_arrives_late() {
+    let one = json!([{"id": "t", "case": 0, "track": "up", "direction": "forward", "departure_s": 0.0}]);
+    let stiff = run(network("diode", 1e-6, 1e-6), one.clone()).summary;
+    let planned = stiff.trains[0].summary.duration_s;
+    assert!(stiff.trains[0].delayed_s.is_none(), "a stiff line slows nobody");
+    let mut delays = Vec::new();
+    for ohm in [0.1, 0.2] {
+        let s = run(network("diode", ohm, 0.02), one.clone()).summary;
+        let t = &s.trains[0];
+        assert!(t.low_voltage_s > 0.0, "{ohm} ohm/km: the train must run below the threshold");
+        let delay = t.delayed_s.expect("slowed");
+        assert!(delay > 0.0, "{ohm} ohm/km: {delay} s");
+        // it covers the whole line, to its last stop, and its duration is the plan's and the delay
+        assert!((t.summary.distance_km - 2.6).abs() <= 2e-3, "{} km", t.summary.distance_km);
+        assert!((t.summary.duration_s - (planned + delay)).abs() <= 1e-9, "{} vs {planned} + {delay}", t.summary.duration_s);
+        assert!((t.arrival_s - t.departure_s - t.summary.duration_s).abs() <= 1e-9);
+        // its own books close, and they are the line's
+        assert!(t.summary.energy_balance_residual <= 1e-9 && t.summary.vehicle_balance_residual <= 1e-9);
+        assert!(s.network_balance_residual <= 1e-9);
+        let (line, own) = (t.energy_pantograph_net_kwh + t.low_voltage_unserved_kwh, t.summary.energy_pantograph_net_kwh);
+        assert!((line - own).abs() <= 1e-6 * own.abs(), "line {line} train {own}");
+        // its driving never asks more than its effort curve: what exceeds it is the plan's own
+        // sampling at 1 s (a chord across the bend of the curve), no more than on the stiff line
+        let plan_excess = stiff.trains[0].summary.max_traction_excess_kn;
+        assert!(t.summary.max_traction_excess_kn <= plan_excess, "{} kN vs {plan_excess} kN", t.summary.max_traction_excess_kn);
+        assert!(t.summary.traction_limit_exceeded_steps <= stiff.trains[0].summary.traction_limit_exceeded_steps);
+        delays.push(delay);
+    }
+    assert!(delays[1] > delays[0], "the weaker line delays more: {delays:?}");
+}
+
+#[test]
+fn the_driver_alone_follows_its_plan() {
+    // driving by the plan's speed from the start, with all the power it wants: what the driver
+    // itself costs in time (a slowed train's delay is the line's, not the driver's)
+    for (track, stops) in [(line(), 2.0), (library_track("yizhuang_metro"), 13.0)] {
+        drive_alone(&track, stops);
+    }
+}
+
+fn drive_alone(track: &railwatt_core::spec::track::TrackSpec, stops: f64) {
+    use railwatt_core::network::drive::Driver;
+    let train = parse_train(&metro().to_string());
+    let topo = topology("T03");
+    let options = SimulationOptions::default();
+    let plan = railwatt_core::plan_specs(&train, track, &Default::default(), Some((&topo, &options))).unwrap();
+    let traj = Trajectory::from_spec(&plan.resampled_profile(1.0), Smoothing::Off).unwrap();
+    let model = Model::compile(&train, &topo, &options).unwrap();
+    let mut d = Driver::new(&traj, 0.0);
+    let mut own = traj.clone();
+    own.truncate(1);
+    let mut i = 0;
+    while !d.done && i < 10_000 {
+        d.extend(&model.vehicle, &traj, &mut own, i, 1.0);
+        d.advance(own.position_m[i + 1], own.speed_mps[i + 1], 1.0);
+        if (100..260).contains(&i) {
+            eprintln!("{i} x {:.3} v {:.3} dw {}", own.position_m[i + 1], own.speed_mps[i + 1], d.dwelling());
+        }
+        i += 1;
+    }
+    assert!(d.done);
+    let end = traj.position_m[traj.position_m.len() - 1];
+    assert!((own.position_m[i] - end).abs() <= 2.0, "{} vs {end}", own.position_m[i]);
+    // on time: never early, at most one step late over all its stops (0 s on both lines today)
+    let late = own.time_s[i] - traj.time_s[traj.time_s.len() - 1];
+    assert!((0.0..=1.0).contains(&late), "{late} s over {stops} stops");
+    // and the same energy within a per cent
+    let a = railwatt_core::simulate(&model, &traj).unwrap().summary;
+    let b = railwatt_core::simulate(&model, &own).unwrap().summary;
+    assert_eq!(b.traction_limit_exceeded_steps, 0, "{} kN", b.max_traction_excess_kn);
+    assert!(rel(b.energy_pantograph_net_kwh, a.energy_pantograph_net_kwh) < 0.01, "{} vs {}", b.energy_pantograph_net_kwh, a.energy_pantograph_net_kwh);
 }

@@ -260,6 +260,9 @@ impl Network {
         let mut iterations = 0;
         let mut seen: Vec<Vec<bool>> = Vec::new();
         let mut tried_all = false;
+        // last of all: every train free, from inside the low-voltage band (braking trains among
+        // trains the line cannot feed fully sit at a low voltage, nowhere near the maximum)
+        let mut from_low = false;
         let no_solution = || {
             Error::Simulation(format!(
                 "the load flow of the network '{}' found no solution for these loads ({:.0} kW drawn in all): more than it can carry, or too near its limit",
@@ -268,7 +271,11 @@ impl Network {
             ))
         };
         for _ in 0..MAX_STATE_ROUNDS {
-            let outcome = c.newton(self, loads, &curtailed, &mut x, &mut iterations);
+            let outcome = if from_low {
+                c.newton_low(self, loads, &curtailed, &mut x, &mut iterations)
+            } else {
+                c.newton(self, loads, &curtailed, &mut x, &mut iterations)
+            };
             let all_fed_back_held = |cur: &mut Vec<bool>| {
                 for (k, l) in loads.iter().enumerate() {
                     if l.power_w < 0.0 {
@@ -303,7 +310,14 @@ impl Network {
                     }
                 }
                 if curtailed == before {
-                    return Err(no_solution());
+                    if from_low || self.threshold_v <= self.min_v {
+                        return Err(no_solution());
+                    }
+                    from_low = true;
+                    curtailed = vec![false; loads.len()];
+                    seen.clear();
+                    tried_all = false;
+                    continue;
                 }
                 x = c.flat_start(self, loads);
                 continue;
@@ -536,7 +550,15 @@ impl Circuit {
             stamp(&mut jac, c, jk, 1.0);
             stamp(&mut jac, r, jk, -1.0);
             let p = l.power_w * lambda;
-            if curtailed[k] {
+            // trains held at one site (one just behind the other) share what the line takes in
+            // proportion to what they offer: the first holds the voltage, the others follow it
+            let first = if curtailed[k] { (0..k).find(|&i| curtailed[i] && self.load_nodes[i] == self.load_nodes[k]) } else { None };
+            if let Some(i) = first {
+                let (ji, pi) = (self.load_j[i], loads[i].power_w);
+                f[jk] = cur * pi - x[ji] * l.power_w;
+                stamp(&mut jac, jk, jk, pi);
+                stamp(&mut jac, jk, ji, -l.power_w);
+            } else if curtailed[k] {
                 f[jk] = u - net.max_v;
                 stamp(&mut jac, jk, c, 1.0);
                 stamp(&mut jac, jk, r, -1.0);

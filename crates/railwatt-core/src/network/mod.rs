@@ -6,6 +6,7 @@
 //! `Flow` (complex voltages, autotransformers), so that what drives it does not change.
 
 mod band;
+pub mod drive;
 pub mod flow;
 pub mod run;
 

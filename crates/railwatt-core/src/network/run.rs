@@ -6,10 +6,15 @@
 //! what the network takes as its receptivity, so that the rest goes to its rheostat, storage or
 //! friction brakes through its own chain. Receptivity is a result.
 //!
-//! What is not modelled yet: a train whose voltage falls below the low-voltage threshold draws
-//! less than its chain asks (the load flow reduces it), but its trajectory is not slowed; the
-//! energy it could not draw is reported (`low_voltage_shortfall_kwh`), and so is the time.
+//! A train whose voltage falls below the low-voltage threshold draws less than its chain asks
+//! (the load flow reduces it): it takes the step that power allows (its end speed found by
+//! bisection between coasting and the speed it aimed at, so that its chain draws what the line
+//! gave; it never brakes electrically to feed itself), and from then on drives by its plan's speed
+//! along the line ([`super::drive`]), arriving late (`delayed_s`). A train whose chain asks more
+//! than the line gives even when coasting (its auxiliaries at a very low voltage) books the
+//! excess as `low_voltage_unserved_kwh`.
 
+use super::drive::{sample_at, set_end, Driver};
 use super::flow::{Flow, Load, LoadState, Network};
 use crate::error::{Error, Result, SpecIssue};
 use crate::planner::Plan;
@@ -134,9 +139,11 @@ pub struct TrainOut {
     /// Time below the network's low-voltage threshold, and what it could not draw there.
     pub low_voltage_s: f64,
     pub low_voltage_shortfall_kwh: f64,
-    /// How much later than planned it arrived because low voltage slowed it: not modelled yet
-    /// (`null`), see `low_voltage_shortfall_kwh`.
+    /// How much later than planned it arrived because low voltage slowed it, resolved to the
+    /// run's step (`null`: it was not slowed; 0: by less than a step).
     pub delayed_s: Option<f64>,
+    /// What its chain drew beyond what the line gave, where even coasting asked more (kWh).
+    pub low_voltage_unserved_kwh: f64,
     /// The train's own summary (its chain's energies and balances).
     pub summary: Summary,
 }
@@ -292,6 +299,7 @@ struct TrainAcc {
     v_max: f64,
     low_s: f64,
     shortfall_j: f64,
+    unserved_j: f64,
 }
 
 /// Runs the trains on the network (see the module).
@@ -360,7 +368,9 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
         return Err(Error::Spec(issues));
     }
     let steps_of: Vec<usize> = kind_of.iter().map(|&k| kinds[k].1.traj.steps()).collect();
-    let n_steps = first_step.iter().zip(&steps_of).map(|(a, b)| a + b).max().unwrap_or(0);
+    // the run as planned; trains the line slows down make it longer
+    let planned_steps = first_step.iter().zip(&steps_of).map(|(a, b)| a + b).max().unwrap_or(0);
+    let step_limit = 4 * planned_steps + (3600.0 / dt) as usize;
     let mut runners: Vec<Runner> = Vec::with_capacity(spec.trains.len());
     for &k in &kind_of {
         let p = &kinds[k].1;
@@ -368,7 +378,7 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
     }
 
     let n_subs = net.substations.len();
-    let mut subs = vec![SubAcc { power_w: Vec::with_capacity(n_steps), ..Default::default() }; n_subs];
+    let mut subs = vec![SubAcc { power_w: Vec::with_capacity(planned_steps), ..Default::default() }; n_subs];
     let mut trains = vec![TrainAcc { v_min: f64::INFINITY, v_max: f64::NEG_INFINITY, ..Default::default() }; spec.trains.len()];
     let (mut contact_j, mut rail_j) = (0.0, 0.0);
     let (mut regen_j, mut regen_used_j) = (0.0, 0.0);
@@ -404,7 +414,7 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
             [p.start_km * 1e3, p.start_km * 1e3 + p.sign * (s[s.len() - 1] - s[0])]
         });
         let (lo, hi) = net.substations.iter().map(|s| s.x_m).chain(ends).fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| (lo.min(x), hi.max(x)));
-        VoltageMap::new(lo, hi, net.tracks.len(), n_steps)
+        VoltageMap::new(lo, hi, net.tracks.len(), planned_steps)
     });
     let mut active: Vec<usize> = Vec::new();
     let mut loads: Vec<Load> = Vec::new();
@@ -412,21 +422,38 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
     // which trains the line held at the maximum voltage in the last step: the next step's guess
     let mut held = vec![false; spec.trains.len()];
     let mut guess: Vec<bool> = Vec::new();
-    for step in 0..n_steps {
+    // the trains the line slowed down, driving by their plans' speeds; those at their ends
+    let mut drivers: Vec<Option<Driver>> = vec![None; spec.trains.len()];
+    let mut done = vec![false; spec.trains.len()];
+    let mut standing_s = vec![0.0; spec.trains.len()];
+    let mut step = 0;
+    while done.iter().any(|d| !d) {
         if step % 600 == 0 {
-            progress(step, n_steps);
+            progress(step, planned_steps.max(step));
+        }
+        if step >= step_limit {
+            let late: Vec<&str> = (0..done.len()).filter(|&k| !done[k]).map(|k| spec.trains[k].id.as_str()).collect();
+            return Err(Error::Simulation(format!(
+                "the trains {} did not reach the ends of their runs by t = {} s",
+                late.join(", "),
+                start + step as f64 * dt
+            )));
         }
         active.clear();
         loads.clear();
         offered.clear();
         for (k, r) in runners.iter_mut().enumerate() {
-            if step < first_step[k] || step >= first_step[k] + steps_of[k] {
+            if step < first_step[k] || done[k] {
                 continue;
             }
             let i = step - first_step[k];
             let p = &kinds[kind_of[k]].1;
+            if let Some(d) = &drivers[k] {
+                d.extend(&p.model.vehicle, &p.traj, r.trajectory_mut(), i, dt);
+            }
             let power = r.solve(i, f64::INFINITY)?;
-            let s_mid = 0.5 * (p.traj.position_m[i] + p.traj.position_m[i + 1]);
+            let tr = r.trajectory();
+            let s_mid = 0.5 * (tr.position_m[i] + tr.position_m[i + 1]);
             active.push(k);
             offered.push(power);
             loads.push(Load { track: tracks[k], x_m: (p.start_km * 1e3) + p.sign * s_mid, power_w: power });
@@ -463,9 +490,51 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
             solves += 1;
             iterations += flow.newton_iterations;
         }
+        // a train the line gives less than its step needs takes the step that power allows, and
+        // from then on drives by its plan
+        for (j, &k) in active.iter().enumerate() {
+            let lr = &flow.loads[j];
+            if lr.state != LoadState::LowVoltage || lr.accepted_w >= offered[j] * (1.0 - 1e-9) {
+                continue;
+            }
+            let i = step - first_step[k];
+            let p = &kinds[kind_of[k]].1;
+            let r = &mut runners[k];
+            if !has_traction(r, p, i) {
+                // standing or coasting already: its chain asks what it asks, beyond what it was given
+                trains[k].unserved_j += (offered[j] - lr.accepted_w).max(0.0) * dt;
+                continue;
+            }
+            if drivers[k].is_none() {
+                let x = r.trajectory().position_m[i];
+                r.trajectory_mut().truncate(i + 2);
+                drivers[k] = Some(Driver::new(&p.traj, x));
+            }
+            let drawn = slow_step(r, p, i, dt, lr.accepted_w)?;
+            trains[k].unserved_j += (drawn - lr.accepted_w).max(0.0) * dt;
+        }
         for (j, &k) in active.iter().enumerate() {
             runners[k].commit();
             held[k] = flow.loads[j].state == LoadState::Curtailed;
+            let i = step - first_step[k];
+            let tr = runners[k].trajectory();
+            let (x1, v1) = (tr.position_m[i + 1], tr.speed_mps[i + 1]);
+            match drivers[k].as_mut() {
+                Some(d) => {
+                    d.advance(x1, v1, dt);
+                    done[k] = d.done;
+                    standing_s[k] = if v1 == 0.0 && !d.dwelling() { standing_s[k] + dt } else { 0.0 };
+                    if standing_s[k] > 600.0 && !d.done {
+                        return Err(Error::Simulation(format!(
+                            "at t = {} s: the train {} cannot move on at {:.0} m of its run: the line gives it too little",
+                            start + step as f64 * dt,
+                            spec.trains[k].id,
+                            x1
+                        )));
+                    }
+                }
+                None => done[k] = i + 1 == steps_of[k],
+            }
         }
         // book the step
         let (mut drawn, mut fed) = (0.0, 0.0);
@@ -512,7 +581,7 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
         contact_j += flow.contact_loss_w * dt;
         rail_j += flow.rail_loss_w * dt;
         if let Some(m) = map.as_mut() {
-            m.record(&flow, step, step + 1 == n_steps, |k| start + k as f64 * dt);
+            m.record(&flow, step, done.iter().all(|d| *d), |k| start + k as f64 * dt);
         }
         if spec.record {
             let subs_w: f64 = flow.substations.iter().map(|s| s.grid_power_w).sum();
@@ -526,20 +595,22 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
             for (j, &k) in active.iter().enumerate() {
                 let lr = &flow.loads[j];
                 let i = step - first_step[k];
-                let p = &kinds[kind_of[k]].1;
                 let state = match lr.state {
                     LoadState::Free => 0.0,
                     LoadState::Curtailed => 1.0,
                     LoadState::LowVoltage => 2.0,
                 };
-                let v_kmh = 0.5 * (p.traj.speed_mps[i] + p.traj.speed_mps[i + 1]) * 3.6;
+                let tr = runners[k].trajectory();
+                let v_kmh = 0.5 * (tr.speed_mps[i] + tr.speed_mps[i + 1]) * 3.6;
                 let row = [t, k as f64, loads[j].x_m / 1e3, v_kmh, offered[j] / 1e3, lr.accepted_w / 1e3, lr.voltage_v, state];
                 for (c, v) in tcols.data.iter_mut().zip(row) {
                     c.push(v);
                 }
             }
         }
+        step += 1;
     }
+    let n_steps = step;
     progress(n_steps, n_steps);
 
     let window = ((MEAN_WINDOW_S / dt).round() as usize).max(1);
@@ -577,6 +648,7 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
     }
     let mut trains_out = Vec::with_capacity(spec.trains.len());
     for (k, r) in runners.into_iter().enumerate() {
+        let steps = r.trajectory().steps();
         let Results { summary, .. } = r.finish();
         let a = &trains[k];
         let t = &spec.trains[k];
@@ -586,7 +658,7 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
             track: t.track.clone(),
             direction: t.direction,
             departure_s: t.departure_s,
-            arrival_s: t.departure_s + steps_of[k] as f64 * dt,
+            arrival_s: t.departure_s + steps as f64 * dt,
             energy_pantograph_net_kwh: a.net_j / 3.6e6,
             energy_regenerated_kwh: a.regen_j / 3.6e6,
             curtailed_kwh: a.curtailed_j / 3.6e6,
@@ -594,20 +666,29 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
             voltage_max_v: a.v_max,
             low_voltage_s: a.low_s,
             low_voltage_shortfall_kwh: a.shortfall_j / 3.6e6,
-            delayed_s: None,
+            // resolved to the step: its arrival and the sampled plan's both lie on the grid, the plan's
+            // rounded up from where it really stops, so one slowed by less than a step shows 0
+            delayed_s: drivers[k].as_ref().map(|_| (steps as f64 - steps_of[k] as f64).max(0.0) * dt),
+            low_voltage_unserved_kwh: a.unserved_j / 3.6e6,
             summary,
         });
     }
     let low: Vec<&TrainAcc> = trains.iter().filter(|a| a.low_s > 0.0).collect();
     if !low.is_empty() {
+        let late: Vec<f64> = trains_out.iter().filter_map(|t| t.delayed_s).collect();
         warnings.push(format!(
-            "{} of {} trains ran below the low-voltage threshold ({:.0} V), {:.0} s in all, and could not draw {:.2} kWh there (trains[].low_voltage_s); their slowing is not modelled yet",
+            "{} of {} trains ran below the low-voltage threshold ({:.0} V), {:.0} s in all (trains[].low_voltage_s); {} of them were slowed down, arriving {:.0} s late in all (trains[].delayed_s)",
             low.len(),
             trains.len(),
             net.threshold_v,
             low.iter().map(|a| a.low_s).sum::<f64>(),
-            low.iter().map(|a| a.shortfall_j).sum::<f64>() / 3.6e6
+            late.len(),
+            late.iter().sum::<f64>()
         ));
+    }
+    let unserved: f64 = trains.iter().map(|a| a.unserved_j).sum::<f64>() / 3.6e6;
+    if unserved > 1e-6 {
+        warnings.push(format!("trains' chains asked {unserved:.3} kWh more than the line gave even when coasting (trains[].low_voltage_unserved_kwh)"));
     }
     let grid_j: f64 = subs.iter().map(|a| a.grid_j).sum();
     let cond_j = contact_j + rail_j;
@@ -673,6 +754,65 @@ fn sliding_means(values: &[f64], window: usize) -> Vec<f64> {
         }
     }
     out
+}
+
+/// The wheel force of step `i` of a train's trajectory on the track there (N).
+fn wheel_force(veh: &crate::vehicle::Vehicle, tr: &Trajectory, i: usize, v1: f64) -> f64 {
+    let (v0, dt) = (tr.speed_mps[i], tr.time_s[i + 1] - tr.time_s[i]);
+    let [f_in, f_res, f_grad, f_cur] = veh.step_forces((v1 - v0) / dt, 0.5 * (v0 + v1), tr.tunnel[i], tr.gradient_permille[i], tr.curve_radius_m[i]);
+    f_in + f_res + f_grad + f_cur
+}
+
+/// Whether step `i` of a train's trajectory drives it (a positive wheel force): what low voltage
+/// can slow down.
+fn has_traction(r: &Runner, p: &Prepared, i: usize) -> bool {
+    let tr = r.trajectory();
+    wheel_force(&p.model.vehicle, tr, i, tr.speed_mps[i + 1]) > 0.0
+}
+
+/// The step a train takes when the line gives it `given_w` (W) where its plan's step needs more:
+/// the highest end speed, between coasting and the speed it aimed at, at which its chain draws at
+/// most that. Returns what its chain then draws (more than given only where even coasting asks
+/// more).
+fn slow_step(r: &mut Runner, p: &Prepared, i: usize, dt: f64, given_w: f64) -> Result<f64> {
+    let tr = r.trajectory();
+    let (x0, v0, aim) = (tr.position_m[i], tr.speed_mps[i], tr.speed_mps[i + 1]);
+    let veh = &p.model.vehicle;
+    let at = sample_at(&p.traj, x0);
+    let (grad, radius, tunnel) = (p.traj.gradient_permille[at], p.traj.curve_radius_m[at], p.traj.tunnel[at]);
+    // coasting: the end speed at which the wheel force is zero (no electrodynamic braking)
+    let wheel = |v1: f64| {
+        let [f_in, f_res, f_grad, f_cur] = veh.step_forces((v1 - v0) / dt, 0.5 * (v0 + v1), tunnel, grad, radius);
+        f_in + f_res + f_grad + f_cur
+    };
+    let coast = if wheel(aim) <= 0.0 {
+        aim // no traction in the step to give up
+    } else if wheel(0.0) >= 0.0 {
+        0.0
+    } else {
+        crate::numeric::bisect(aim, 0.0, 1e-9, 200, |v1| wheel(v1) >= 0.0)
+    };
+    let draw = |r: &mut Runner, v1: f64| -> Result<f64> {
+        set_end(r.trajectory_mut(), &p.traj, i, v1, dt);
+        r.solve(i, f64::INFINITY)
+    };
+    let coasting = draw(r, coast)?;
+    if coasting > given_w || coast >= aim {
+        return Ok(coasting);
+    }
+    let (mut lo, mut hi) = (coast, aim);
+    for _ in 0..60 {
+        if hi - lo <= 1e-9 * (1.0 + hi) {
+            break;
+        }
+        let m = 0.5 * (lo + hi);
+        if draw(r, m)? <= given_w {
+            lo = m;
+        } else {
+            hi = m;
+        }
+    }
+    draw(r, lo)
 }
 
 #[cfg(test)]

@@ -87,7 +87,9 @@ pub fn simulate_recorded(model: &Model, traj: &Trajectory, record: bool) -> Resu
 /// charge-sustaining storage's look-ahead pass is run when the runner is made.
 pub struct Runner<'a> {
     model: &'a Model,
-    traj: &'a Trajectory,
+    /// The trajectory it drives: the one it was given, or its own once a caller changes it
+    /// (a train the line slows down, whose trajectory grows as it goes).
+    traj: std::borrow::Cow<'a, Trajectory>,
     look: Lookahead,
     recorder: Recorder,
     ledger: Ledger,
@@ -111,7 +113,7 @@ impl<'a> Runner<'a> {
         let veh = &model.vehicle;
         Ok(Runner {
             model,
-            traj,
+            traj: std::borrow::Cow::Borrowed(traj),
             look,
             recorder: Recorder::new(ch, n, record),
             ledger: Ledger::new(ch),
@@ -128,7 +130,7 @@ impl<'a> Runner<'a> {
     pub fn solve(&mut self, i: usize, receptivity_w: f64) -> Result<f64> {
         self.look.set(i, &mut self.st);
         self.st.receptivity_w = receptivity_w;
-        let step = solve_step(self.model, self.traj, &mut self.st, i, self.adhesion_n)?;
+        let step = solve_step(self.model, &self.traj, &mut self.st, i, self.adhesion_n)?;
         let p = step.p_pant;
         self.pending = Some(step);
         Ok(p)
@@ -138,16 +140,28 @@ impl<'a> Runner<'a> {
     pub fn commit(&mut self) {
         if let Some(step) = self.pending.take() {
             let ch = &self.model.chain;
-            self.recorder.record(&step, &self.st, ch, self.traj);
-            self.ledger.book(&step, &self.st, ch, self.traj);
+            self.recorder.record(&step, &self.st, ch, &self.traj);
+            self.ledger.book(&step, &self.st, ch, &self.traj);
             ch.commit_storage(&mut self.st);
         }
+    }
+
+    /// The trajectory it drives.
+    pub fn trajectory(&self) -> &Trajectory {
+        &self.traj
+    }
+
+    /// The trajectory to change (made its own on the first call): samples after the last step
+    /// committed may be replaced or added, before they are solved. A storage's look-ahead keeps
+    /// the references it measured on the trajectory first given, step by step.
+    pub fn trajectory_mut(&mut self) -> &mut Trajectory {
+        self.traj.to_mut()
     }
 
     /// The results of the steps committed (the whole trajectory's, when every step was).
     pub fn finish(self) -> Results {
         let restore_j = restore::restore_energy(self.model, &self.st, &self.ledger.storage_rates_w());
-        let summary = Summary::from_ledger(self.ledger, self.model, self.traj, &self.st, restore_j);
+        let summary = Summary::from_ledger(self.ledger, self.model, &self.traj, &self.st, restore_j);
         Results { columns: self.recorder.into_columns(), summary }
     }
 }

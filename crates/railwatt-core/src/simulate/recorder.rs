@@ -254,6 +254,12 @@ impl Recorder {
         let Some(k) = &self.cols else { return };
         let c = &mut self.columns.data;
         let i = s.i;
+        // a trajectory that grows as it goes (a train the line slows down) grows the columns
+        if c.first().is_some_and(|col| col.len() <= i) {
+            for col in c.iter_mut() {
+                col.resize(i + 1, 0.0);
+            }
+        }
         for (col, v) in [
             (k.time, traj.time_s[i]),
             (k.dt, s.dt),
