@@ -96,11 +96,12 @@ impl Driver {
             (f_in + f_res + f_grad + f_cur, veh.traction_max(vm))
         };
         let mut hi = v0 + a_up.min(10.0) * dt;
-        if force(hi).0 > force(hi).1 {
-            hi = crate::numeric::bisect(0.0, hi, 1e-9, 100, |v1| {
-                let (f, f_max) = force(v1);
-                f <= f_max
-            });
+        let excess = |v1: f64| {
+            let (f, f_max) = force(v1);
+            f_max - f
+        };
+        if excess(hi) < 0.0 {
+            hi = largest_ok(0.0, hi, excess);
         }
         let lo = (v0 - a_down.min(10.0) * dt).max(0.0);
         // the plan's speed where the step ends: the end speed v1 with v1 = plan(x0 + (v0 + v1) dt / 2),
@@ -109,14 +110,13 @@ impl Driver {
         let lo = lo.min(hi);
         // (the largest such: leaving a stop, a plan sampled at constant acceleration gives every
         // small v1 as a root)
-        let gap = |v1: f64| self.plan_speed(x0 + self.shift + 0.5 * (v0 + v1) * dt) - v1;
-        let ok = |v1: f64| gap(v1) >= -1e-9 * (1.0 + v1);
-        let mut v1 = if ok(hi) {
+        let gap = |v1: f64| self.plan_speed(x0 + self.shift + 0.5 * (v0 + v1) * dt) - v1 + 1e-9 * (1.0 + v1);
+        let mut v1 = if gap(hi) >= 0.0 {
             hi
-        } else if !ok(lo) {
+        } else if gap(lo) < 0.0 {
             lo
         } else {
-            crate::numeric::bisect(lo, hi, 1e-9, 100, ok)
+            largest_ok(lo, hi, gap)
         };
         // the next stop: stop now where that ends at most STOP_AIM_M short of it, else keep the
         // next step able to (so that it stands just short of the stop, never past it)
@@ -168,6 +168,20 @@ impl Driver {
     pub fn dwelling(&self) -> bool {
         self.dwell_left > 1e-9
     }
+}
+
+/// The largest `v` in `[lo, hi]` seen with `g(v) >= 0`, where `g(lo) >= 0 > g(hi)`, by regula falsi
+/// (the functions here are smooth or piecewise linear in `v`: a few evaluations).
+fn largest_ok(lo: f64, hi: f64, g: impl Fn(f64) -> f64) -> f64 {
+    let mut best = lo;
+    let _ = crate::numeric::illinois(lo, g(lo), hi, g(hi), 0.0, 1e-10 * (1.0 + hi.abs()), 60, |v| {
+        let y = g(v);
+        if y >= 0.0 && v > best {
+            best = v;
+        }
+        Ok::<f64, ()>(y)
+    });
+    best
 }
 
 /// The plan's track attributes at position `x`: those of its last sample at or before `x`.

@@ -17,9 +17,10 @@
 use super::drive::{sample_at, set_end, Driver};
 use super::flow::{Flow, Load, LoadState, Network};
 use crate::error::{Error, Result, SpecIssue};
+use crate::numeric::illinois;
 use crate::planner::Plan;
 use crate::profile::Trajectory;
-use crate::results::{Columns, Results, Summary};
+use crate::results::{Columns, Summary};
 use crate::simulate::{Model, Runner};
 use crate::spec::case::{resolve, CaseSpec, Task};
 use crate::spec::network::NetworkSpec;
@@ -371,11 +372,9 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
     // the run as planned; trains the line slows down make it longer
     let planned_steps = first_step.iter().zip(&steps_of).map(|(a, b)| a + b).max().unwrap_or(0);
     let step_limit = 4 * planned_steps + (3600.0 / dt) as usize;
-    let mut runners: Vec<Runner> = Vec::with_capacity(spec.trains.len());
-    for &k in &kind_of {
-        let p = &kinds[k].1;
-        runners.push(Runner::new(&p.model, &p.traj, false)?);
-    }
+    // each train's chain, set up at its departure and closed at its arrival (its summary kept)
+    let mut runners: Vec<Option<Runner>> = (0..spec.trains.len()).map(|_| None).collect();
+    let mut closed: Vec<Option<(usize, Summary)>> = vec![None; spec.trains.len()];
 
     let n_subs = net.substations.len();
     let mut subs = vec![SubAcc { power_w: Vec::with_capacity(planned_steps), ..Default::default() }; n_subs];
@@ -442,12 +441,16 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
         active.clear();
         loads.clear();
         offered.clear();
-        for (k, r) in runners.iter_mut().enumerate() {
+        for (k, slot) in runners.iter_mut().enumerate() {
             if step < first_step[k] || done[k] {
                 continue;
             }
             let i = step - first_step[k];
             let p = &kinds[kind_of[k]].1;
+            let r = match slot {
+                Some(r) => r,
+                None => slot.insert(Runner::new(&p.model, &p.traj, false)?),
+            };
             if let Some(d) = &drivers[k] {
                 d.extend(&p.model.vehicle, &p.traj, r.trajectory_mut(), i, dt);
             }
@@ -475,7 +478,8 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
                     continue;
                 }
                 let i = step - first_step[k];
-                let p_new = runners[k].solve(i, (-lr.accepted_w).max(0.0))?;
+                let Some(r) = runners[k].as_mut() else { continue };
+                let p_new = r.solve(i, (-lr.accepted_w).max(0.0))?;
                 if (p_new - lr.accepted_w).abs() > 1e-9 * offered[j].abs() + 1e-6 {
                     loads[j].power_w = p_new;
                     changed = true;
@@ -499,7 +503,7 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
             }
             let i = step - first_step[k];
             let p = &kinds[kind_of[k]].1;
-            let r = &mut runners[k];
+            let Some(r) = runners[k].as_mut() else { continue };
             if !has_traction(r, p, i) {
                 // standing or coasting already: its chain asks what it asks, beyond what it was given
                 trains[k].unserved_j += (offered[j] - lr.accepted_w).max(0.0) * dt;
@@ -514,10 +518,11 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
             trains[k].unserved_j += (drawn - lr.accepted_w).max(0.0) * dt;
         }
         for (j, &k) in active.iter().enumerate() {
-            runners[k].commit();
+            let Some(r) = runners[k].as_mut() else { continue };
+            r.commit();
             held[k] = flow.loads[j].state == LoadState::Curtailed;
             let i = step - first_step[k];
-            let tr = runners[k].trajectory();
+            let tr = r.trajectory();
             let (x1, v1) = (tr.position_m[i + 1], tr.speed_mps[i + 1]);
             match drivers[k].as_mut() {
                 Some(d) => {
@@ -600,11 +605,20 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
                     LoadState::Curtailed => 1.0,
                     LoadState::LowVoltage => 2.0,
                 };
-                let tr = runners[k].trajectory();
+                let Some(r) = runners[k].as_ref() else { continue };
+                let tr = r.trajectory();
                 let v_kmh = 0.5 * (tr.speed_mps[i] + tr.speed_mps[i + 1]) * 3.6;
                 let row = [t, k as f64, loads[j].x_m / 1e3, v_kmh, offered[j] / 1e3, lr.accepted_w / 1e3, lr.voltage_v, state];
                 for (c, v) in tcols.data.iter_mut().zip(row) {
                     c.push(v);
+                }
+            }
+        }
+        for &k in &active {
+            if done[k] {
+                if let Some(r) = runners[k].take() {
+                    let steps = r.trajectory().steps();
+                    closed[k] = Some((steps, r.finish().summary));
                 }
             }
         }
@@ -647,9 +661,8 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
         }
     }
     let mut trains_out = Vec::with_capacity(spec.trains.len());
-    for (k, r) in runners.into_iter().enumerate() {
-        let steps = r.trajectory().steps();
-        let Results { summary, .. } = r.finish();
+    for (k, c) in closed.into_iter().enumerate() {
+        let (steps, summary) = c.ok_or_else(|| Error::Simulation(format!("the train {} did not run", spec.trains[k].id)))?;
         let a = &trains[k];
         let t = &spec.trains[k];
         trains_out.push(TrainOut {
@@ -800,19 +813,20 @@ fn slow_step(r: &mut Runner, p: &Prepared, i: usize, dt: f64, given_w: f64) -> R
     if coasting > given_w || coast >= aim {
         return Ok(coasting);
     }
-    let (mut lo, mut hi) = (coast, aim);
-    for _ in 0..60 {
-        if hi - lo <= 1e-9 * (1.0 + hi) {
-            break;
+    // the chain's power rises smoothly with the end speed: regula falsi, keeping the highest
+    // speed seen that draws no more than given
+    // (within a milliwatt-scale tolerance of it, so that the line's books and the train's agree)
+    let aimed = draw(r, aim)?;
+    let tol = 1e-9 * given_w.abs() + 1e-3;
+    let mut best = coast;
+    let last = illinois(coast, coasting - given_w, aim, aimed - given_w, tol, 1e-12, 60, |v1| {
+        let p = draw(r, v1)?;
+        if p <= given_w + tol && v1 > best {
+            best = v1;
         }
-        let m = 0.5 * (lo + hi);
-        if draw(r, m)? <= given_w {
-            lo = m;
-        } else {
-            hi = m;
-        }
-    }
-    draw(r, lo)
+        Ok::<f64, Error>(p - given_w)
+    })?;
+    draw(r, if last == best { last } else { best })
 }
 
 #[cfg(test)]
