@@ -39,30 +39,41 @@ def edited_track(folder, column, value, name="regional_140"):
     return path
 
 
+#: headless, no network; WebGL (plotly's large scatter plots) on the software renderer, said explicitly
+CHROMIUM_FLAGS = (
+    "--headless=new",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--enable-unsafe-swiftshader",
+    "--hide-scrollbars",
+    "--host-resolver-rules=MAP * ~NOTFOUND",
+)
+
+
+def chromium():
+    """Debian's Chromium; skips where it is missing, except in CI."""
+    browser = shutil.which("chromium") or shutil.which("chromium-browser")
+    if browser is None:
+        if os.environ.get("CI"):
+            pytest.fail("chromium is not installed (dev.sh test installs it as root)")
+        pytest.skip("chromium is not installed")
+    return browser
+
+
 def render_in_chromium(page, shot):
     """Opens an HTML page in headless Chromium with no network and takes a screenshot; asserts that
     the page logged nothing to the console (a script error, or something it tried to fetch) and
     that the screenshot was drawn. Skips where Chromium is missing, except in CI."""
     import re
 
-    browser = shutil.which("chromium") or shutil.which("chromium-browser")
-    if browser is None:
-        if os.environ.get("CI"):
-            pytest.fail("chromium is not installed (dev.sh test installs it as root)")
-        pytest.skip("chromium is not installed")
+    browser = chromium()
     html = page.read_text()
     # self-contained: no script, style sheet or image loaded from elsewhere
     assert not re.search(r"<(script|link|img)[^>]+(src|href)=[\"']?(https?:)?//", html)
     r = subprocess.run(
         [
             browser,
-            "--headless=new",
-            "--no-sandbox",
-            "--disable-gpu",
-            # WebGL (plotly's large scatter plots) on the software renderer, said explicitly
-            "--enable-unsafe-swiftshader",
-            "--hide-scrollbars",
-            "--host-resolver-rules=MAP * ~NOTFOUND",
+            *CHROMIUM_FLAGS,
             "--enable-logging=stderr",
             "--log-level=0",
             "--virtual-time-budget=8000",
@@ -104,22 +115,13 @@ def layout_in_chromium(page, tmp_path, width=1400):
     import json
     import re
 
-    browser = shutil.which("chromium") or shutil.which("chromium-browser")
-    if browser is None:
-        if os.environ.get("CI"):
-            pytest.fail("chromium is not installed (dev.sh test installs it as root)")
-        pytest.skip("chromium is not installed")
+    browser = chromium()
     probe = tmp_path / f"layout-{page.name}"
     probe.write_text(page.read_text().replace("</body>", _LAYOUT_SCRIPT + "</body>"))
     r = subprocess.run(
         [
             browser,
-            "--headless=new",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--enable-unsafe-swiftshader",
-            "--hide-scrollbars",
-            "--host-resolver-rules=MAP * ~NOTFOUND",
+            *CHROMIUM_FLAGS,
             "--virtual-time-budget=10000",
             f"--window-size={width},2000",
             "--dump-dom",
