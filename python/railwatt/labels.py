@@ -186,9 +186,8 @@ def label(key: str) -> str:
     raise KeyError(f"no label for '{key}' (add it to railwatt/labels.py)")
 
 
-def unit(key: str) -> str:
-    """The unit of a key (``""`` for none); ``_soc`` and ``_utilisation`` are fractions."""
-    return unit_of(key)
+#: the unit of a key (``""`` for none), by the one rule of ``railwatt.units``
+unit = unit_of
 
 
 def heading(key: str) -> str:

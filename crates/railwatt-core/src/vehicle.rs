@@ -176,6 +176,14 @@ impl Vehicle {
         }
     }
 
+    /// The force at the wheel of a step from `v0` to `v1` in `dt` (N): the sum of
+    /// [`Vehicle::step_forces`] (eq. 6).
+    #[inline(always)]
+    pub fn wheel_force(&self, v0: f64, v1: f64, dt: f64, tunnel: bool, gradient_permille: f64, radius_m: f64) -> f64 {
+        let [f_in, f_res, f_grad, f_cur] = self.step_forces((v1 - v0) / dt, 0.5 * (v0 + v1), tunnel, gradient_permille, radius_m);
+        f_in + f_res + f_grad + f_cur
+    }
+
     /// Largest traction force at the wheel: the effort curve, capped by adhesion.
     #[inline(always)]
     pub fn traction_max(&self, v: f64) -> f64 {

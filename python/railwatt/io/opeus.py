@@ -24,8 +24,8 @@ from typing import Any
 
 from ..errors import SpecError
 from ..units import unit_of
-from .sheets import is_float_cell, write_workbook
-from .workbooks import read_efficiency
+from .sheets import column_letter, is_float_cell, write_workbook
+from .workbooks import efficiency_of_sheet
 
 #: Table 1 of the report: component id -> (kind, field fixed by the id)
 TABLE_1: dict[int, tuple[str, dict[str, str]]] = {
@@ -172,7 +172,7 @@ def _set(doc: dict[str, Any], dotted: str, value: Any) -> None:
 
 
 def _cell(sheet: str, row: int, col: int) -> str:
-    return f"{sheet}!{'ABC'[col - 1]}{row}"
+    return f"{sheet}!{column_letter(col)}{row}"
 
 
 class _Reader:
@@ -254,7 +254,7 @@ class _Reader:
             self.problem(path, where, f"efficiency: no sheet '{sheet}' (the workbook has: {', '.join(wb.sheetnames)})")
             return None
         try:
-            return read_efficiency(path, sheet, unit)
+            return efficiency_of_sheet(wb[sheet], str(path), unit)
         except SpecError as e:
             self.issues.extend(e.issues)
             return None
@@ -272,7 +272,7 @@ class _Reader:
             for c, k in enumerate(keys, start=1):
                 v = row[c - 1] if c - 1 < len(row) else None
                 if not isinstance(v, (int, float)) or isinstance(v, bool):
-                    self.problem(path, f"{ws.title}!{chr(64 + c)}{r}", f"{v!r} is not a number ({k})")
+                    self.problem(path, f"{ws.title}!{column_letter(c)}{r}", f"{v!r} is not a number ({k})")
                     v = float("nan")
                 cols[str(k)].append(v)
         for k, values in cols.items():

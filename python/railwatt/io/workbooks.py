@@ -49,10 +49,17 @@ def read_efficiency_map(path: str | Path, sheet: str = "efficiencymap", unit: st
     without it, the efficiencies are per unit when every one is at most 1 and per cent when every
     one is above 1 (a mix is an error naming the cells), and an axis is in per cent when it goes
     beyond 1.5."""
+    _check_unit(path, unit)
+    return _map_of(_open(path, sheet), str(path), sheet, unit)
+
+
+def _check_unit(path: str | Path, unit: str | None) -> None:
     if unit is not None and unit not in UNITS:
         raise SpecError([(str(path), "unit", f"{unit!r}: use percent or per_unit")])
-    ws = _open(path, sheet)
-    f = str(path)
+
+
+def _map_of(ws: Any, f: str, sheet: str, unit: str | None) -> dict[str, Any]:
+    """The map on an open worksheet (see :func:`read_efficiency_map`)."""
     rows = list(ws.iter_rows(values_only=True))
     head = None
     for r, row in enumerate(rows, start=1):
@@ -132,10 +139,12 @@ def read_efficiency_curve(path: str | Path, sheet: str = "efficiencycurve", unit
     """A 1-D efficiency curve of a sheet as a spec ``{power_pu, values}``: powers in column A and
     efficiencies in column B, from the first row with numbers in both (a header row above is
     skipped) to the first empty row. Units as :func:`read_efficiency_map`."""
-    if unit is not None and unit not in UNITS:
-        raise SpecError([(str(path), "unit", f"{unit!r}: use percent or per_unit")])
-    ws = _open(path, sheet)
-    f = str(path)
+    _check_unit(path, unit)
+    return _curve_of(_open(path, sheet), str(path), sheet, unit)
+
+
+def _curve_of(ws: Any, f: str, sheet: str, unit: str | None) -> dict[str, Any]:
+    """The curve on an open worksheet (see :func:`read_efficiency_curve`)."""
     rows = [tuple(row) + (None,) * (2 - len(row)) for row in ws.iter_rows(min_col=1, max_col=2, values_only=True)]
     first = next((r for r, row in enumerate(rows, start=1) if _num(row[0]) and _num(row[1])), None)
     if first is None:
@@ -162,11 +171,17 @@ def read_efficiency_curve(path: str | Path, sheet: str = "efficiencycurve", unit
 def read_efficiency(path: str | Path, sheet: str, unit: str | None = None) -> dict[str, Any]:
     """An efficiency sheet, map or curve as its layout says: a row with two or more numbers from
     column B on is a map's speeds, else the sheet is a curve (columns A and B)."""
-    ws = _open(path, sheet)
+    return efficiency_of_sheet(_open(path, sheet), str(path), unit)
+
+
+def efficiency_of_sheet(ws: Any, file: str, unit: str | None = None) -> dict[str, Any]:
+    """:func:`read_efficiency` on a worksheet already open (an openpyxl one, values only), of the
+    workbook ``file`` (for messages)."""
+    _check_unit(file, unit)
     is_map = any(
         sum(1 for v in row[1:] if _num(v)) >= 2 for row in ws.iter_rows(min_row=1, max_row=50, values_only=True)
     )
-    return (read_efficiency_map if is_map else read_efficiency_curve)(path, sheet, unit)
+    return (_map_of if is_map else _curve_of)(ws, file, ws.title, unit)
 
 
 SCENARIO_SHEETS = {

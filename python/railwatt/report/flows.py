@@ -69,7 +69,6 @@ def chain_flows(ts: pd.DataFrame, chain: Sequence[Mapping[str, Any]]) -> dict[st
     """The flows of each phase, (source, target, kWh), in the chain's order from the catenary down:
     node ids, ``loss:ID``, ``wheel``, ``catenary``, ``unserved demand``."""
     dt = ts["duration_s"].to_numpy(dtype=float) * KWH
-    braking = ts["gearbox_p_in_kw"].to_numpy(dtype=float) < 0 if "gearbox_p_in_kw" in ts else np.zeros(len(ts), bool)
     by_id = {n["id"]: n for n in chain}
     children: dict[str, list[str]] = {n["id"]: [] for n in chain}
     for n in chain:
@@ -82,38 +81,39 @@ def chain_flows(ts: pd.DataFrame, chain: Sequence[Mapping[str, Any]]) -> dict[st
         i = stack.pop(0)
         order.append(i)
         stack = children[i] + stack
+    # every node's powers once, for both phases: what it takes from the node it feeds (none for
+    # the pantograph), what its children (and the wheel, below the gearbox) take from it, its loss
+    wheel = ts["gearbox_p_in_kw"].to_numpy(dtype=float) if "gearbox_p_in_kw" in ts else np.zeros(len(ts))
+    side = {i: _supply_side(ts, by_id[i]) for i in order if i != root}
+    below: dict[str, list[tuple[str, np.ndarray]]] = {
+        i: [(c, p) for c in children[i] if (p := side[c]) is not None] for i in order
+    }
+    for i in order:
+        if by_id[i]["kind"] == "gearbox":
+            below[i].append((WHEEL, wheel))
+    loss = {i: _loss(ts, i) for i in order}
+    # an inner node whose children took more than reached it and it lost: the rest is unserved
+    short: dict[str, np.ndarray] = {}
+    for i in order:
+        s_node = side.get(i)
+        if i != root and below[i] and s_node is not None:
+            gap = sum((p for _, p in below[i]), np.zeros(len(ts))) + loss[i] - s_node
+            short[i] = np.where(gap > 1e-9, gap, 0.0)
+    braking = wheel < 0
     flows: dict[str, list[Flow]] = {}
     for phase, mask in zip(PHASES, (~braking, braking)):
         e = np.where(mask, dt, 0.0)
         out: list[Flow] = []
-
         for i in order:
-            kids = children[i]
-            for c in kids:
-                s = _supply_side(ts, by_id[c])
-                if s is not None:
-                    # a link's energy is the net of the steps that crossed it
-                    _link(out, i, c, float(np.sum(s * e)))
-            if by_id[i]["kind"] == "gearbox":
-                _link(out, i, WHEEL, float(np.sum(ts["gearbox_p_in_kw"].to_numpy(dtype=float) * e)))
-            loss = float(np.sum(_loss(ts, i) * e))
-            if loss > 0:
-                out.append((i, f"loss:{i}", loss))
-            if i != root and kids:
-                # an inner node whose children took more than reached it and it lost: unserved
-                s_node = _supply_side(ts, by_id[i])
-                assert s_node is not None
-                taken = np.zeros(len(ts))
-                for c in kids:
-                    s = _supply_side(ts, by_id[c])
-                    if s is not None:
-                        taken += s
-                if by_id[i]["kind"] == "gearbox":
-                    taken += ts["gearbox_p_in_kw"].to_numpy(dtype=float)
-                short = taken + _loss(ts, i) - s_node
-                unserved = float(np.sum(np.where(short > 1e-9, short, 0.0) * e))
-                if unserved > 1e-12:
-                    out.append((UNSERVED, i, unserved))
+            for c, p in below[i]:
+                # a link's energy is the net of the steps that crossed it
+                _link(out, i, c, float(np.sum(p * e)))
+            lost = float(np.sum(loss[i] * e))
+            if lost > 0:
+                out.append((i, f"loss:{i}", lost))
+            unserved = float(np.sum(short[i] * e)) if i in short else 0.0
+            if unserved > 1e-12:
+                out.append((UNSERVED, i, unserved))
         flows[phase] = [f for f in out if f[2] > 1e-12]
     # the pantograph's node is the catenary's
     return {

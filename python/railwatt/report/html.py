@@ -259,9 +259,10 @@ ul.warnings{background:#fff4e5;border:1px solid #f0c36d;padding:8px 8px 8px 28px
 .js-plotly-plot,.plotly-graph-div{max-width:100%}"""
 
 
-def write_html(path: str, result: SimulationResult, plan: PlanResult | None, sections: pd.DataFrame) -> None:
-    from .tables import summary_table
-
+def write_html(
+    path: str, result: SimulationResult, plan: PlanResult | None, summary: pd.DataFrame, sections: pd.DataFrame
+) -> None:
+    """The report; ``summary`` and ``sections`` are the run's tables (``report.tables``)."""
     s = result.summary
     parts = []
     for i, (name, fig) in enumerate(figures(result, plan)):
@@ -273,7 +274,6 @@ def write_html(path: str, result: SimulationResult, plan: PlanResult | None, sec
         for lab, v, u in headline(result, plan)
     )
     inputs = "".join(f"<tr><th>{_esc(k)}</th><td>{_esc(v)}</td></tr>" for k, v in inputs_panel(result, plan))
-    summary = summary_table(result, plan)
     facts = "".join(
         f"<tr><td class=q>{_esc(q)}</td><td>{_fmt(v, 3) if not isinstance(v, str) else _esc(v)}</td>"
         f"<td class=q>{_esc(u)}</td></tr>"

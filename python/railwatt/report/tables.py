@@ -242,9 +242,8 @@ def summary_table(result: SimulationResult, plan: PlanResult | None = None) -> p
     return table
 
 
-#: signals taken at the grid's instants, states at the instants, and flags held from the step the
-#: instant falls in; every other signal is a rate (a power, force, loss) given as the interval's mean
-_INSTANTS = ("time_s", "position_m", "speed_kmh", "speed_start_kmh", "speed_end_kmh", "distance_m", "duration_s")
+#: flags held from the step an interval starts in (the motion's signals are integrated, states of
+#: charge interpolated; every other signal is a rate given as the interval's mean)
 _HELD = ("tunnel", "neutral_section", "electrified", "active_motors", "gradient_permille", "curve_radius_m")
 
 

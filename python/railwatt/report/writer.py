@@ -102,7 +102,7 @@ def write_outputs(
         elif fmt == "html":
             from .html import write_html
 
-            files.append(("report.html", lambda p: write_html(p, result, plan, sections)))
+            files.append(("report.html", lambda p: write_html(p, result, plan, summary, sections)))
         elif fmt == "png":
             from .plots import write_pngs
 

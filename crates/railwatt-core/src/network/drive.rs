@@ -90,16 +90,8 @@ impl Driver {
         let stop = self.stops[self.next_stop].0;
         let (a_up, a_down) = veh.comfort.unwrap_or((f64::INFINITY, f64::INFINITY));
         // what the effort curve, adhesion and comfort allow (the wheel force at the step's mean speed)
-        let force = |v1: f64| {
-            let vm = 0.5 * (v0 + v1);
-            let [f_in, f_res, f_grad, f_cur] = veh.step_forces((v1 - v0) / dt, vm, tunnel, grad, radius);
-            (f_in + f_res + f_grad + f_cur, veh.traction_max(vm))
-        };
         let mut hi = v0 + a_up.min(10.0) * dt;
-        let excess = |v1: f64| {
-            let (f, f_max) = force(v1);
-            f_max - f
-        };
+        let excess = |v1: f64| veh.traction_max(0.5 * (v0 + v1)) - veh.wheel_force(v0, v1, dt, tunnel, grad, radius);
         if excess(hi) < 0.0 {
             hi = largest_ok(0.0, hi, excess);
         }
@@ -185,7 +177,7 @@ fn largest_ok(lo: f64, hi: f64, g: impl Fn(f64) -> f64) -> f64 {
 }
 
 /// The plan's track attributes at position `x`: those of its last sample at or before `x`.
-pub fn sample_at(plan: &Trajectory, x: f64) -> usize {
+fn sample_at(plan: &Trajectory, x: f64) -> usize {
     plan.position_m.partition_point(|&p| p <= x).saturating_sub(1).min(plan.position_m.len().saturating_sub(2))
 }
 

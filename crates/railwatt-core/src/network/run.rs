@@ -8,13 +8,13 @@
 //!
 //! A train whose voltage falls below the low-voltage threshold draws less than its chain asks
 //! (the load flow reduces it): it takes the step that power allows (its end speed found by
-//! bisection between coasting and the speed it aimed at, so that its chain draws what the line
+//! regula falsi between coasting and the speed it aimed at, so that its chain draws what the line
 //! gave; it never brakes electrically to feed itself), and from then on drives by its plan's speed
 //! along the line ([`super::drive`]), arriving late (`delayed_s`). A train whose chain asks more
 //! than the line gives even when coasting (its auxiliaries at a very low voltage) books the
 //! excess as `low_voltage_unserved_kwh`.
 
-use super::drive::{sample_at, set_end, Driver};
+use super::drive::{set_end, Driver};
 use super::flow::{Flow, Load, LoadState, Network};
 use crate::error::{Error, Result, SpecIssue};
 use crate::numeric::illinois;
@@ -424,9 +424,10 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
     // the trains the line slowed down, driving by their plans' speeds; those at their ends
     let mut drivers: Vec<Option<Driver>> = vec![None; spec.trains.len()];
     let mut done = vec![false; spec.trains.len()];
+    let mut running = spec.trains.len();
     let mut standing_s = vec![0.0; spec.trains.len()];
     let mut step = 0;
-    while done.iter().any(|d| !d) {
+    while running > 0 {
         if step % 600 == 0 {
             progress(step, planned_steps.max(step));
         }
@@ -510,11 +511,9 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
                 continue;
             }
             if drivers[k].is_none() {
-                let x = r.trajectory().position_m[i];
-                r.trajectory_mut().truncate(i + 2);
-                drivers[k] = Some(Driver::new(&p.traj, x));
+                drivers[k] = Some(Driver::new(&p.traj, r.trajectory().position_m[i]));
             }
-            let drawn = slow_step(r, p, i, dt, lr.accepted_w)?;
+            let drawn = slow_step(r, p, i, dt, lr.accepted_w, offered[j])?;
             trains[k].unserved_j += (drawn - lr.accepted_w).max(0.0) * dt;
         }
         for (j, &k) in active.iter().enumerate() {
@@ -539,6 +538,9 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
                     }
                 }
                 None => done[k] = i + 1 == steps_of[k],
+            }
+            if done[k] {
+                running -= 1;
             }
         }
         // book the step
@@ -586,7 +588,7 @@ pub fn run_network(spec: &NetworkRunSpec, progress: &dyn Fn(usize, usize)) -> Re
         contact_j += flow.contact_loss_w * dt;
         rail_j += flow.rail_loss_w * dt;
         if let Some(m) = map.as_mut() {
-            m.record(&flow, step, done.iter().all(|d| *d), |k| start + k as f64 * dt);
+            m.record(&flow, step, running == 0, |k| start + k as f64 * dt);
         }
         if spec.record {
             let subs_w: f64 = flow.substations.iter().map(|s| s.grid_power_w).sum();
@@ -769,11 +771,9 @@ fn sliding_means(values: &[f64], window: usize) -> Vec<f64> {
     out
 }
 
-/// The wheel force of step `i` of a train's trajectory on the track there (N).
+/// The wheel force of step `i` of a train's trajectory, at end speed `v1` (N).
 fn wheel_force(veh: &crate::vehicle::Vehicle, tr: &Trajectory, i: usize, v1: f64) -> f64 {
-    let (v0, dt) = (tr.speed_mps[i], tr.time_s[i + 1] - tr.time_s[i]);
-    let [f_in, f_res, f_grad, f_cur] = veh.step_forces((v1 - v0) / dt, 0.5 * (v0 + v1), tr.tunnel[i], tr.gradient_permille[i], tr.curve_radius_m[i]);
-    f_in + f_res + f_grad + f_cur
+    veh.wheel_force(tr.speed_mps[i], v1, tr.time_s[i + 1] - tr.time_s[i], tr.tunnel[i], tr.gradient_permille[i], tr.curve_radius_m[i])
 }
 
 /// Whether step `i` of a train's trajectory drives it (a positive wheel force): what low voltage
@@ -783,21 +783,16 @@ fn has_traction(r: &Runner, p: &Prepared, i: usize) -> bool {
     wheel_force(&p.model.vehicle, tr, i, tr.speed_mps[i + 1]) > 0.0
 }
 
-/// The step a train takes when the line gives it `given_w` (W) where its plan's step needs more:
-/// the highest end speed, between coasting and the speed it aimed at, at which its chain draws at
-/// most that. Returns what its chain then draws (more than given only where even coasting asks
-/// more).
-fn slow_step(r: &mut Runner, p: &Prepared, i: usize, dt: f64, given_w: f64) -> Result<f64> {
+/// The step a train takes when the line gives it `given_w` (W) where its plan's step, which draws
+/// `aimed_w`, needs more: the highest end speed, between coasting and the speed it aimed at, at
+/// which its chain draws at most that. Returns what its chain then draws (more than given only
+/// where even coasting asks more).
+fn slow_step(r: &mut Runner, p: &Prepared, i: usize, dt: f64, given_w: f64, aimed_w: f64) -> Result<f64> {
     let tr = r.trajectory();
-    let (x0, v0, aim) = (tr.position_m[i], tr.speed_mps[i], tr.speed_mps[i + 1]);
-    let veh = &p.model.vehicle;
-    let at = sample_at(&p.traj, x0);
-    let (grad, radius, tunnel) = (p.traj.gradient_permille[at], p.traj.curve_radius_m[at], p.traj.tunnel[at]);
-    // coasting: the end speed at which the wheel force is zero (no electrodynamic braking)
-    let wheel = |v1: f64| {
-        let [f_in, f_res, f_grad, f_cur] = veh.step_forces((v1 - v0) / dt, 0.5 * (v0 + v1), tunnel, grad, radius);
-        f_in + f_res + f_grad + f_cur
-    };
+    let aim = tr.speed_mps[i + 1];
+    // coasting: the end speed at which the wheel force is zero (no electrodynamic braking); the
+    // step keeps the track attributes of sample i, which `set_end` takes from the plan there
+    let wheel = |v1: f64| wheel_force(&p.model.vehicle, tr, i, v1);
     let coast = if wheel(aim) <= 0.0 {
         aim // no traction in the step to give up
     } else if wheel(0.0) >= 0.0 {
@@ -814,12 +809,11 @@ fn slow_step(r: &mut Runner, p: &Prepared, i: usize, dt: f64, given_w: f64) -> R
         return Ok(coasting);
     }
     // the chain's power rises smoothly with the end speed: regula falsi, keeping the highest
-    // speed seen that draws no more than given
-    // (within a milliwatt-scale tolerance of it, so that the line's books and the train's agree)
-    let aimed = draw(r, aim)?;
+    // speed seen that draws no more than given (within a milliwatt-scale tolerance of it, so
+    // that the line's books and the train's agree)
     let tol = 1e-9 * given_w.abs() + 1e-3;
     let mut best = coast;
-    let last = illinois(coast, coasting - given_w, aim, aimed - given_w, tol, 1e-12, 60, |v1| {
+    let last = illinois(coast, coasting - given_w, aim, aimed_w - given_w, tol, 1e-12, 60, |v1| {
         let p = draw(r, v1)?;
         if p <= given_w + tol && v1 > best {
             best = v1;
