@@ -1,6 +1,6 @@
 """Sweep throughput (variants per second) on Regional 140: simulation only (the embedded example
 profile, a chain parameter varied) and plan plus simulate (the mass varied, so every variant needs its
-own plan), with 1 and 2 workers, in-process and on a Dask local cluster; 2001 and 301 variants, so
+own plan, in the scenario's mode and in energy-optimal mode), with 1 and 2 workers, in-process and on a Dask local cluster; 2001 and 301 variants, so
 that the one-off costs (imports, reading the library) weigh little. On Dask, three figures: what
 `railwatt sweep --workers N` gives (a cluster started for the sweep), the same sweep on a cluster
 already up, and then a 10001-variant sweep on it (the workers warm). Prints figures; never fails on
@@ -29,6 +29,10 @@ PLAN_SIM = {
     "chunk": 20,
     "indicators": INDICATORS,
 }
+PLAN_SIM_OPTIMAL = {
+    **PLAN_SIM,
+    "axes": [*PLAN_SIM["axes"], {"path": "plan_options.mode", "values": ["energy-optimal"]}],
+}
 
 
 def measure(sweep, **kw):
@@ -46,7 +50,11 @@ def measure(sweep, **kw):
 def main():
     from distributed import LocalCluster
 
-    sweeps = (("simulation only", SIM_ONLY), ("plan + simulate", PLAN_SIM))
+    sweeps = (
+        ("simulation only", SIM_ONLY),
+        ("plan + simulate", PLAN_SIM),
+        ("energy-optimal", PLAN_SIM_OPTIMAL),
+    )
     # in-process first: a closed Dask cluster's processes may still be winding down for a while
     for name, sweep in sweeps:
         for workers in (1, 2):

@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{assert_balanced, library_track, topology_json, track_csv, train, train_json};
+use common::{assert_balanced, library_track, reference_dp, topology_json, track_csv, train, train_json};
 use railwatt_core::planner::{plan, Mode, PlanOptions};
 use railwatt_core::vehicle::Vehicle;
 
@@ -85,121 +85,6 @@ fn energy_optimal_beats_the_heuristics_on_every_library_case() {
     }
 }
 
-/// The reference: a plain dynamic programme over a uniform speed grid of `h` m/s (every grid speed
-/// up to the all-out speed, which bounds every trajectory, and the all-out speed itself), with
-/// `m + 1` evenly spaced end speeds between the service brake and full traction plus exact
-/// coasting and holding as controls, the cost-to-go interpolated linearly in speed, and the time
-/// price bisected in its logarithm. Slow, simple, and independent of the planner's own DP (its
-/// bands, levels, stored transitions and `v^2` interpolation); it shares only the physics: the
-/// planner's step rules (full traction, coasting, service brake) and the forces of a step.
-/// Returns (time s, wheel traction energy J) at the scheduled time.
-fn reference(veh: &Vehicle, k: &railwatt_core::spec::track::TrackSpec, h: f64, m: usize, step_m: f64) -> (f64, f64) {
-    use railwatt_core::planner::line::{Line, SectionGrid};
-    use railwatt_core::planner::section::{DriveParams, Driver, SectionRun};
-    let line = Line::new(k);
-    let (ia, sa) = line.stations[0];
-    let (ib, sb) = line.stations[1];
-    let scheduled = k.scheduled_s(ia, ib);
-    let (a_max, b) = veh.comfort.unwrap();
-    let d = Driver { veh, a_max, b, remotor_fraction: 0.5, p_max_unelectrified: f64::INFINITY };
-    let g = SectionGrid::new(&line, veh, sa, sb, step_m);
-    let n = g.steps();
-    let mut env = Vec::new();
-    d.envelope(&g, &mut env);
-    let mut ao = SectionRun::default();
-    d.run(&g, DriveParams { p_va: 1.0, b_c: None }, &env, &mut ao);
-    let u = ao.v.clone();
-    // states of point k: 0, h, 2h, ... below u[k], and u[k]
-    let states: Vec<Vec<f64>> = u
-        .iter()
-        .map(|&top| {
-            let mut s: Vec<f64> = (0..).map(|i| i as f64 * h).take_while(|&v| v < top - 1e-9).collect();
-            s.push(top);
-            s
-        })
-        .collect();
-    let interp = |j: &[f64], sp: &[f64], v: f64| -> f64 {
-        if v > sp[sp.len() - 1] + 1e-9 {
-            return f64::INFINITY;
-        }
-        if sp.len() == 1 {
-            return j[0];
-        }
-        let i = ((v / h).floor() as usize).min(sp.len() - 2);
-        let w = ((v - sp[i]) / (sp[i + 1] - sp[i])).clamp(0.0, 1.0);
-        if w == 0.0 {
-            j[i]
-        } else {
-            (1.0 - w) * j[i] + w * j[i + 1]
-        }
-    };
-    let step = |kk: usize, v0: f64, v1: f64| -> (f64, f64) {
-        let ds = g.s[kk + 1] - g.s[kk];
-        let dt = 2.0 * ds / (v0 + v1);
-        let a = (v1 - v0) / dt;
-        let f: f64 = veh.step_forces(a, 0.5 * (v0 + v1), g.tunnel[kk], g.gradient_permille[kk], g.radius[kk]).iter().sum();
-        (f.max(0.0) * ds, dt)
-    };
-    let controls = |kk: usize, v0: f64| -> Vec<f64> {
-        let ds = g.s[kk + 1] - g.s[kk];
-        if kk + 1 == n {
-            return if d.brake_step(&g, kk, v0, ds).min(d.coast_step(&g, kk, v0, ds)) <= 1e-6 && v0 > 0.0 { vec![0.0] } else { vec![] };
-        }
-        let coast = d.coast_step(&g, kk, v0, ds);
-        let hi = if g.neutral[kk] { coast } else { d.traction_step(&g, kk, v0, ds, u[kk + 1]) }.min(u[kk + 1]);
-        let lo = d.brake_step(&g, kk, v0, ds).min(coast).min(hi);
-        let mut c: Vec<f64> = (0..=m).map(|i| lo + (hi - lo) * i as f64 / m as f64).collect();
-        c.extend([coast, v0].into_iter().filter(|&x| x >= lo && x <= hi));
-        c.retain(|&x| x > 0.0 || v0 > 0.0);
-        c
-    };
-    let solve = |lam: f64| -> (f64, f64) {
-        let mut j: Vec<Vec<f64>> = states.iter().map(|s| vec![f64::INFINITY; s.len()]).collect();
-        j[n][0] = 0.0;
-        for kk in (0..n).rev() {
-            for (i, &v0) in states[kk].iter().enumerate() {
-                let mut best = f64::INFINITY;
-                for v1 in controls(kk, v0) {
-                    let (e, dt) = step(kk, v0, v1);
-                    best = best.min(e + lam * dt + interp(&j[kk + 1], &states[kk + 1], v1));
-                }
-                j[kk][i] = best;
-            }
-        }
-        let (mut v, mut t, mut e) = (0.0, 0.0, 0.0);
-        for kk in 0..n {
-            let mut best = (f64::INFINITY, 0.0, 0.0, 0.0);
-            for v1 in controls(kk, v) {
-                let (ek, dt) = step(kk, v, v1);
-                let val = ek + lam * dt + interp(&j[kk + 1], &states[kk + 1], v1);
-                if val < best.0 {
-                    best = (val, v1, ek, dt);
-                }
-            }
-            assert!(best.0.is_finite(), "reference stuck at step {kk}");
-            v = best.1;
-            e += best.2;
-            t += best.3;
-        }
-        (t, e)
-    };
-    let (mut lo, mut hi) = (1e3f64.ln(), 1e9f64.ln());
-    let mut out = solve(lo.exp());
-    for _ in 0..60 {
-        let x = 0.5 * (lo + hi);
-        out = solve(x.exp());
-        if (out.0 - scheduled).abs() <= 0.02 {
-            break;
-        }
-        if out.0 > scheduled {
-            lo = x;
-        } else {
-            hi = x;
-        }
-    }
-    out
-}
-
 /// One section from `rows` (stop, km, limit km/h, height m), the second stop's running time `t_s`.
 fn single_stop(rows: &[(&str, f64, f64, f64)], t_s: f64) -> railwatt_core::spec::track::TrackSpec {
     let mut csv = String::from("stop,distance_km,speed_limit_kmh,height_m,travel_time_s\n");
@@ -217,7 +102,7 @@ fn against_reference(tn: &str, k: &railwatt_core::spec::track::TrackSpec, what: 
     let ms = t0.elapsed().as_secs_f64() * 1e3;
     let s = &p.sections[0];
     assert_eq!(s.mode, "energy-optimal");
-    let (tr, er) = reference(&veh, k, 0.05, 24, 5.0);
+    let (tr, er) = reference_dp::reference(&veh, k, 0.05, 24, 5.0);
     // at equal running time: the planner's energy moved to the reference's time with its time
     // price (dE/dT = -lambda at the optimum; the times differ by a fraction of a second)
     let lambda = s.time_price_kw.unwrap() * 1e3;
@@ -230,7 +115,7 @@ fn against_reference(tn: &str, k: &railwatt_core::spec::track::TrackSpec, what: 
         er / 3.6e6,
         100.0 * (ep / er - 1.0)
     );
-    assert!((s.achieved_s - s.scheduled_s).abs() <= 0.3, "{what}: planner time {} for {}", s.achieved_s, s.scheduled_s);
+    assert!((s.achieved_s - s.scheduled_s).abs() <= 0.05 + 1e-9, "{what}: planner time {} for {}", s.achieved_s, s.scheduled_s);
     assert!((tr - s.scheduled_s).abs() <= 0.3, "{what}: reference time {tr} for {}", s.scheduled_s);
     assert!((ep / er - 1.0).abs() <= 0.003, "{what}: planner {ep} J, reference {er} J");
 }
@@ -249,6 +134,28 @@ fn matches_the_reference_on_a_graded_track() {
         215.0,
     );
     against_reference("regional_emu_15kv", &k, "graded 4 km");
+}
+
+#[test]
+fn keeps_the_time_where_it_jumps_with_the_time_price() {
+    // the running time jumps by seconds as the time price changes (near-equivalent ways up the
+    // climb): the drives on either side are mixed to the scheduled time, within its tolerance
+    let (veh, k0) = common::pathological_climb();
+    let a = plan(&veh, &retimed(&k0, &[1e4]), &PlanOptions { mode: Mode::AllOut, ..Default::default() }).unwrap();
+    for margin in [0.15, 0.20, 0.25] {
+        let t = (a.sections[0].achieved_s * (1.0 + margin)).round();
+        let k = retimed(&k0, &[t]);
+        let p = plan(&veh, &k, &PlanOptions { mode: Mode::EnergyOptimal, ..Default::default() }).unwrap();
+        let s = &p.sections[0];
+        assert_eq!(s.mode, "energy-optimal");
+        assert!((s.achieved_s - t).abs() <= 0.05 + 1e-9, "margin {margin}: {} s for {t} s", s.achieved_s);
+        // no more than the heuristics at that time
+        for mode in [Mode::Coasting, Mode::ReducedSpeed] {
+            let h = plan(&veh, &retimed(&k, &[s.achieved_s]), &PlanOptions { mode, tolerance_s: 0.01, ..Default::default() }).unwrap();
+            let at = p.energy_wheel_traction_j + s.time_price_kw.unwrap() * 1e3 * (s.achieved_s - h.sections[0].achieved_s);
+            assert!(at <= h.energy_wheel_traction_j * (1.0 + 1e-4), "margin {margin}: {at} J against {} {} J", mode.name(), h.energy_wheel_traction_j);
+        }
+    }
 }
 
 #[test]
@@ -302,7 +209,7 @@ fn plans_keep_limits_comfort_timetable_and_balance() {
         }
         for s in &o.sections {
             assert_eq!(s.mode, "energy-optimal");
-            assert!((s.achieved_s - s.scheduled_s).abs() <= 1.0, "{tn} on {kn}: {} s for {} s", s.achieved_s, s.scheduled_s);
+            assert!((s.achieved_s - s.scheduled_s).abs() <= 0.05 + 1e-9, "{tn} on {kn}: {} s for {} s", s.achieved_s, s.scheduled_s);
         }
         let opts = r#"{"mode": "energy-optimal"}"#;
         let (p, r) =
@@ -365,6 +272,9 @@ fn the_pantograph_objective_credits_the_chain() {
         };
         let (pp, sp) = run(&k, r#"{"mode": "energy-optimal", "objective": "pantograph"}"#);
         assert_eq!(pp.summary().objective.as_deref(), Some("pantograph"));
+        // within a second: at the pantograph the two drives either side of a jump do not always
+        // mix within 0.1 % of the optimum, and the closer of them is kept (the wheel objective
+        // keeps the tolerance, tested above)
         for s in &pp.sections {
             assert!((s.achieved_s - s.scheduled_s).abs() <= 1.0, "{tn} on {kn}: {} s for {} s", s.achieved_s, s.scheduled_s);
         }
@@ -455,7 +365,7 @@ mod random_tracks {
             let o = plan(&veh, &k, &PlanOptions { mode: Mode::EnergyOptimal, ..Default::default() }).unwrap();
             let s = &o.sections[0];
             prop_assert_eq!(s.mode.as_str(), "energy-optimal");
-            prop_assert!((s.achieved_s - t).abs() <= 1.0, "{} s for {t} s", s.achieved_s);
+            prop_assert!((s.achieved_s - t).abs() <= 0.05 + 1e-9, "{} s for {t} s", s.achieved_s);
             let (a_max, b) = veh.comfort.unwrap();
             for so in &o.steps {
                 prop_assert!(so.v1 <= speed_at(&a, so.s + so.ds) + 1e-9);

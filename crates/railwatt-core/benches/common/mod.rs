@@ -29,6 +29,10 @@ pub fn example_profile() -> ProfileSpec {
 #[path = "../../tests/common/mod.rs"]
 mod tests_common;
 
+// for the energy-optimal family benchmark; the other benchmarks leave them unused
+#[allow(unused_imports)]
+pub use tests_common::{pathological_climb, reference_dp};
+
 /// A library track (the tests' CSV reader).
 pub fn track(name: &str) -> railwatt_core::spec::track::TrackSpec {
     tests_common::track_csv(&lib(&format!("tracks/{name}.csv")), name)

@@ -21,8 +21,20 @@
 //! Two levels keep it fast: a coarse DP (50 m steps, ~100 speed states) fits `lambda` and gives a
 //! trajectory; the fine DP (the planner's grid, `speed_step_mps` states) then works in a band of
 //! +-1 m/s around it, re-centred, widened or dropped where it binds or misleads. The costs of the
-//! fine level's transitions do not depend on `lambda` and are computed once per section; each
-//! `lambda` then costs one pass over stored numbers.
+//! fine level's transitions do not depend on `lambda` and are computed once per band; each
+//! `lambda` then costs one pass over stored numbers. What a step reaches from a speed state (full
+//! traction, coasting, full braking) is computed once for a run of equal steps.
+//!
+//! The exact running time: the time falls with `lambda` in small jumps (the drives of a discrete
+//! grid), and at some sections in large ones (two near-equivalent drives, such as taking a climb
+//! at speed or not). The fit stops when it holds drives on either side of the target no more than
+//! two seconds apart, or at the jump, and mixes them: squared speeds interpolated point by point
+//! (so the accelerations interpolate too), kept within what each step can reach, to the target
+//! time within the tolerance. The mix is taken when its energy is within 0.1 % of the least any
+//! drive of that time can need by the two drives' time prices (a drive optimal at price `lambda`
+//! with time `t` and energy `E` shows that none of time `T` needs less than `E + lambda (t - T)`).
+//! A drive that comes early at every price (free braking on steep descents) is held under a speed
+//! cap instead; a speed-capped DP, one table per cap, is the last resort.
 //!
 //! Objectives: traction energy at the wheel (regeneration not credited, as other tools count it),
 //! or net energy at the pantograph through the train's chain ([`PantographMap`]).
@@ -172,18 +184,40 @@ impl StepCost<'_> {
 
 /// The speeds step `k` can end at from `v0`: coasting, the lowest (full braking or coasting) and
 /// the highest (full traction, coasting on a neutral section; under the all-out speed `u`).
+#[derive(Clone, Copy)]
 struct Reach {
     coast: f64,
     lowest: f64,
     highest: f64,
 }
 
+/// What step `k` reaches from `v0` before the all-out cap: (coasting, full braking, full traction).
+#[inline]
+fn raw_reach(driver: &Driver, g: &SectionGrid, k: usize, v0: f64) -> (f64, f64, f64) {
+    let ds = g.s[k + 1] - g.s[k];
+    (driver.coast_step(g, k, v0, ds), driver.brake_step(g, k, v0, ds), driver.traction_step(g, k, v0, ds, f64::INFINITY))
+}
+
+#[inline]
+fn capped_reach(g: &SectionGrid, u: &[f64], k: usize, (coast, brake, traction): (f64, f64, f64)) -> Reach {
+    let highest = if g.neutral[k] { coast } else { traction }.min(u[k + 1]);
+    Reach { coast, lowest: brake.min(coast), highest }
+}
+
 #[inline]
 fn reach(driver: &Driver, g: &SectionGrid, u: &[f64], k: usize, v0: f64) -> Reach {
-    let ds = g.s[k + 1] - g.s[k];
-    let coast = driver.coast_step(g, k, v0, ds);
-    let highest = if g.neutral[k] { coast } else { driver.traction_step(g, k, v0, ds, u[k + 1]) }.min(u[k + 1]);
-    Reach { coast, lowest: driver.brake_step(g, k, v0, ds).min(coast), highest }
+    capped_reach(g, u, k, raw_reach(driver, g, k, v0))
+}
+
+/// Whether steps `a` and `b` have the same length and track, so that the same speeds reach the same.
+fn same_step(g: &SectionGrid, a: usize, b: usize) -> bool {
+    g.s[a + 1] - g.s[a] == g.s[b + 1] - g.s[b]
+        && g.f_static[a] == g.f_static[b]
+        && g.gradient_permille[a] == g.gradient_permille[b]
+        && g.radius[a] == g.radius[b]
+        && g.tunnel[a] == g.tunnel[b]
+        && g.electrified[a] == g.electrified[b]
+        && g.neutral[a] == g.neutral[b]
 }
 
 /// The least speed that counts as moving where a standstill would be a dead end, m/s.
@@ -270,10 +304,75 @@ struct Dp<'a> {
 /// The result of one DP solve: speeds at the grid points, the drive of each step, the objective's
 /// energy (for the pantograph objective: above the standstill draw) and the time price it was
 /// found with.
+#[derive(Clone)]
 pub struct Solution {
     pub run: SectionRun,
     pub energy_j: f64,
     pub lambda_w: f64,
+}
+
+/// The section driven through the speeds `v` at its grid points: each step's drive, the time and
+/// the objective's energy (`lambda`: the time price it was found with).
+fn trace(veh: &Vehicle, g: &SectionGrid, cost: StepCost, v: Vec<f64>, lambda: f64) -> Solution {
+    let n = g.steps();
+    let f_tol = 1e-4 * veh.mass * G;
+    let mut run = SectionRun { drive: Vec::with_capacity(n), ..Default::default() };
+    let (mut t, mut e) = (0.0, 0.0);
+    for k in 0..n {
+        let (v0, v1) = (v[k], v[k + 1]);
+        let ds = g.s[k + 1] - g.s[k];
+        let dt = 2.0 * ds / (v0 + v1);
+        let (ek, f) = cost.energy(veh, g, k, v0, v1, ds, dt);
+        run.drive.push(if f > f_tol {
+            if (v1 - v0).abs() <= 1e-9 * (1.0 + v0) {
+                Drive::Cruise
+            } else {
+                Drive::Accelerate
+            }
+        } else if f < -f_tol {
+            Drive::Brake
+        } else {
+            Drive::Coast
+        });
+        t += dt;
+        e += ek;
+    }
+    run.v = v;
+    run.time_s = t;
+    Solution { run, energy_j: e, lambda_w: lambda }
+}
+
+/// The drive between two drives of a section, `a` at `theta = 0` and `b` at 1: the squared speeds
+/// mixed at every grid point (so that the accelerations mix too), each step kept within what the
+/// train can reach from the speed it actually has (a mix of two feasible steps can exceed the
+/// effort curve a little where it is convex in the squared speed). `None` where the mix stalls
+/// or cannot stop at the end.
+fn blend(driver: &Driver, g: &SectionGrid, u: &[f64], a: &[f64], b: &[f64], theta: f64) -> Option<Vec<f64>> {
+    let n = g.steps();
+    let mut v = Vec::with_capacity(n + 1);
+    v.push(0.0);
+    for k in 0..n {
+        let r = reach(driver, g, u, k, v[k]);
+        if k + 1 == n {
+            if r.lowest > STOPPED_MPS {
+                return None;
+            }
+            v.push(0.0);
+            break;
+        }
+        let mix = ((1.0 - theta) * a[k + 1] * a[k + 1] + theta * b[k + 1] * b[k + 1]).sqrt();
+        let v1 = mix.clamp(r.lowest, r.highest.max(r.lowest));
+        if v1 <= 0.0 {
+            return None;
+        }
+        v.push(v1);
+    }
+    Some(v)
+}
+
+/// Running time of the speeds `v` at the grid points, s.
+fn running_time(g: &SectionGrid, v: &[f64]) -> f64 {
+    (0..g.steps()).map(|k| 2.0 * (g.s[k + 1] - g.s[k]) / (v[k] + v[k + 1])).sum()
 }
 
 impl<'a> Dp<'a> {
@@ -350,18 +449,19 @@ impl<'a> Dp<'a> {
         Some((self.first[k] + i, w))
     }
 
-    /// The end speeds step `k` can reach from `v0`, handed to `emit`: full traction, the service
-    /// brake, coasting, holding the speed, and every state of the next point in between.
-    fn transitions(&self, k: usize, v0: f64, mut emit: impl FnMut(f64)) {
+    /// The end speeds step `k` can reach from `v0` (`r`: its [`Reach`]), handed to `emit` with the
+    /// global index of the state where the speed is one: full traction, the service brake,
+    /// coasting, holding the speed, and every state of the next point in between.
+    fn transitions(&self, k: usize, v0: f64, r: Reach, mut emit: impl FnMut(f64, Option<usize>)) {
         let g = self.grid;
         let n = g.steps();
         let next = self.states(k + 1);
-        let Reach { coast, lowest, highest } = reach(self.driver, g, self.u, k, v0);
+        let Reach { coast, lowest, highest } = r;
         let hi = highest.min(next[next.len() - 1]);
         if k + 1 == n {
             // the stop: reachable when the brake gets there
             if lowest <= STOPPED_MPS && v0 > 0.0 {
-                emit(0.0);
+                emit(0.0, Some(self.first[n]));
             }
             return;
         }
@@ -376,20 +476,20 @@ impl<'a> Dp<'a> {
                 return;
             }
         }
-        emit(hi);
+        emit(hi, None);
         if lo < hi {
-            emit(lo);
+            emit(lo, None);
             for x in [coast, v0] {
                 if x > lo && x < hi {
-                    emit(x);
+                    emit(x, None);
                 }
             }
             let i0 = next.partition_point(|&x| x <= lo);
-            for &x in &next[i0..] {
+            for (i, &x) in next[i0..].iter().enumerate() {
                 if x >= hi {
                     break;
                 }
-                emit(x);
+                emit(x, Some(self.first[k + 1] + i0 + i));
             }
         }
     }
@@ -405,13 +505,29 @@ impl<'a> Dp<'a> {
         let mut t_dt = Vec::with_capacity(guess);
         let mut t_j = Vec::with_capacity(guess);
         let mut t_w = Vec::with_capacity(guess);
+        // what a step reaches from each multiple of `dv`, kept while the steps stay alike (most of
+        // a section: equal steps on one gradient)
+        let mut cache: Vec<Option<(f64, f64, f64)>> = Vec::new();
         for k in 0..n {
             let ds = self.grid.s[k + 1] - self.grid.s[k];
+            if k == 0 || !same_step(self.grid, k, k - 1) {
+                cache.iter_mut().for_each(|c| *c = None);
+            }
             for s in self.first[k]..self.first[k + 1] {
                 self.t_first.push(t_e.len());
                 let v0 = self.speed[s];
-                self.transitions(k, v0, |v1| {
-                    if let Some((j, w)) = self.locate(k + 1, v1) {
+                let i = (v0 / self.dv).round();
+                let raw = if (v0 - i * self.dv).abs() <= 1e-12 * (1.0 + v0) {
+                    let i = i as usize;
+                    if cache.len() <= i {
+                        cache.resize(i + 1, None);
+                    }
+                    *cache[i].get_or_insert_with(|| raw_reach(self.driver, self.grid, k, v0))
+                } else {
+                    raw_reach(self.driver, self.grid, k, v0)
+                };
+                self.transitions(k, v0, capped_reach(self.grid, self.u, k, raw), |v1, at| {
+                    if let Some((j, w)) = at.map(|j| (j, 0.0)).or_else(|| self.locate(k + 1, v1)) {
                         let dt = 2.0 * ds / (v0 + v1);
                         let (e, _) = self.cost.energy(veh, self.grid, k, v0, v1, ds, dt);
                         t_e.push(e as f32);
@@ -488,46 +604,28 @@ impl<'a> Dp<'a> {
         let g = self.grid;
         let veh = self.driver.veh;
         let n = g.steps();
-        let mut run = SectionRun { v: Vec::with_capacity(n + 1), drive: Vec::with_capacity(n), ..Default::default() };
-        run.v.push(0.0);
-        let (mut t, mut e) = (0.0, 0.0);
-        let f_tol = 1e-4 * veh.mass * G;
+        let mut v = Vec::with_capacity(n + 1);
+        v.push(0.0);
         for k in 0..n {
-            let v0 = run.v[k];
+            let v0 = v[k];
             let ds = g.s[k + 1] - g.s[k];
-            let mut best = (f64::INFINITY, 0.0, 0.0, 0.0, 0.0);
-            self.transitions(k, v0, |v1| {
-                if let Some((j, w)) = self.locate(k + 1, v1) {
+            let mut best = (f64::INFINITY, 0.0);
+            self.transitions(k, v0, reach(self.driver, g, self.u, k, v0), |v1, at| {
+                if let Some((j, w)) = at.map(|j| (j, 0.0)).or_else(|| self.locate(k + 1, v1)) {
                     let dt = 2.0 * ds / (v0 + v1);
-                    let (ek, f) = self.cost.energy(veh, g, k, v0, v1, ds, dt);
+                    let (ek, _) = self.cost.energy(veh, g, k, v0, v1, ds, dt);
                     let val = ek + lambda * dt + self.interp(k + 1, j, w);
                     if val < best.0 {
-                        best = (val, v1, dt, ek, f);
+                        best = (val, v1);
                     }
                 }
             });
-            let (val, v1, dt, ek, f) = best;
-            if !val.is_finite() {
+            if !best.0.is_finite() {
                 return Err(Error::Simulation(format!("energy-optimal planning found no way on at km {:.3} (speed {:.1} km/h)", g.s[k] / 1e3, v0 * 3.6)));
             }
-            let drive = if f > f_tol {
-                if (v1 - v0).abs() <= 1e-9 * (1.0 + v0) {
-                    Drive::Cruise
-                } else {
-                    Drive::Accelerate
-                }
-            } else if f < -f_tol {
-                Drive::Brake
-            } else {
-                Drive::Coast
-            };
-            t += dt;
-            e += ek;
-            run.v.push(v1);
-            run.drive.push(drive);
+            v.push(best.1);
         }
-        run.time_s = t;
-        Ok(Solution { run, energy_j: e, lambda_w: lambda })
+        Ok(trace(self.driver.veh, g, self.cost, v, lambda))
     }
 
     fn solve(&mut self, lambda: f64) -> Result<Solution> {
@@ -536,28 +634,73 @@ impl<'a> Dp<'a> {
     }
 }
 
+/// The evaluations of a time price search closest to the target on either side, each
+/// (time error, `lambda`, result): `late` above the target, `early` at or below it.
+struct Fit<S> {
+    late: Option<(f64, f64, S)>,
+    early: Option<(f64, f64, S)>,
+    /// The two sides' results mixed to the target, where that mix is as good as the optimum.
+    mixed: Option<S>,
+}
+
+impl<S> Fit<S> {
+    /// Keeps an evaluation where it is the closest on its side; whether it is.
+    fn keep(&mut self, err: f64, lambda: f64, s: S) -> bool {
+        let side = if err > 0.0 { &mut self.late } else { &mut self.early };
+        let closer = side.as_ref().is_none_or(|x| err.abs() < x.0.abs());
+        if closer {
+            *side = Some((err, lambda, s));
+        }
+        closer
+    }
+
+    /// The time errors of the two sides, where both are known.
+    fn bracket(&self) -> Option<(f64, f64)> {
+        Some((self.late.as_ref()?.0, self.early.as_ref()?.0))
+    }
+
+    /// The evaluation closest to the target: (time error, `lambda`, result).
+    fn closest(self) -> Option<(f64, f64, S)> {
+        match (self.late, self.early) {
+            (Some(l), Some(e)) => Some(if l.0.abs() < e.0.abs() { l } else { e }),
+            (l, e) => l.or(e),
+        }
+    }
+}
+
 /// Fits `lambda` so that `time(lambda)` (falling as `lambda` grows) meets `target` within `tol`:
 /// bracketing from `start` by factors of `grow`, then regula falsi ([`crate::numeric::illinois`])
-/// in `ln lambda`.
-/// Returns the evaluation closest to the target.
-fn fit_lambda<S>(target: f64, tol: f64, start: f64, grow: f64, max_iter: usize, mut eval: impl FnMut(f64) -> Result<(f64, S)>) -> Result<(f64, S)> {
+/// in `ln lambda`. Each time the closest evaluations on either side come within `span` seconds
+/// of each other, `mix` is asked for their mix at the target; the search ends with one, and at a
+/// jump of the time (1e-4 of `ln lambda`).
+#[allow(clippy::too_many_arguments)] // a search's target, tolerances, start and two callbacks
+fn fit_lambda<S>(
+    target: f64,
+    tol: f64,
+    span: f64,
+    start: f64,
+    grow: f64,
+    max_iter: usize,
+    mut eval: impl FnMut(f64) -> Result<(f64, S)>,
+    mut mix: impl FnMut(&Fit<S>) -> Option<S>,
+) -> Result<Fit<S>> {
     let (lambda_min, lambda_max) = (1e-3, 1e13);
     let (x_min, x_max) = (f64::ln(lambda_min), f64::ln(lambda_max));
-    let x0 = start.clamp(lambda_min, lambda_max).ln();
-    let (t0, s0) = eval(x0.exp())?;
-    let g0 = t0 - target;
-    // the evaluation closest to the target: (|time error|, lambda, solution)
-    let mut best = (g0.abs(), x0.exp(), s0);
-    let mut try_x = |x: f64, best: &mut (f64, f64, S)| -> Result<f64> {
+    let mut fit = Fit { late: None, early: None, mixed: None };
+    // the time error at `x`, or 0 (a hit) once the search may end
+    let mut try_x = |x: f64, fit: &mut Fit<S>| -> Result<f64> {
         let (t, s) = eval(x.exp())?;
         let g = t - target;
-        if g.abs() < best.0 {
-            *best = (g.abs(), x.exp(), s);
+        let closer = fit.keep(g, x.exp(), s);
+        if closer && g.abs() > tol && fit.bracket().is_some_and(|(l, e)| l - e <= span) {
+            fit.mixed = mix(fit);
         }
-        Ok(g)
+        Ok(if g.abs() <= tol || fit.mixed.is_some() { 0.0 } else { g })
     };
+    let x0 = start.clamp(lambda_min, lambda_max).ln();
+    let g0 = try_x(x0, &mut fit)?;
     'search: {
-        if g0.abs() <= tol {
+        if g0 == 0.0 {
             break 'search;
         }
         // bracket from x0 by steps of ln(grow) until the time error changes sign (xa on x0's side)
@@ -569,8 +712,8 @@ fn fit_lambda<S>(target: f64, tol: f64, start: f64, grow: f64, max_iter: usize, 
             if x > x_max || x < x_min {
                 break 'search;
             }
-            let g = try_x(x, &mut best)?;
-            if g.abs() <= tol {
+            let g = try_x(x, &mut fit)?;
+            if g == 0.0 {
                 break 'search;
             }
             if (g > 0.0) == (g0 > 0.0) {
@@ -580,10 +723,13 @@ fn fit_lambda<S>(target: f64, tol: f64, start: f64, grow: f64, max_iter: usize, 
                 break;
             }
         }
-        // regula falsi between them; a time jump ends it at 1e-4 of ln lambda
-        crate::numeric::illinois(xa, ga, xb, gb, tol, 1e-4, max_iter, |x| try_x(x, &mut best))?;
+        crate::numeric::illinois(xa, ga, xb, gb, 0.0, 1e-4, max_iter, |x| try_x(x, &mut fit))?;
+        // a jump of the time: the two sides' drives, however far apart, are all there is to mix
+        if fit.mixed.is_none() && span >= 0.0 && fit.bracket().is_some_and(|(l, e)| l.min(-e) > tol) {
+            fit.mixed = mix(&fit);
+        }
     }
-    Ok((best.1, best.2))
+    Ok(fit)
 }
 
 /// Fine-level speed resolution, coarse-level grid step and resolution, band half-width.
@@ -673,11 +819,11 @@ fn widen(w: f64, res: &Resolution) -> f64 {
     }
 }
 
-/// How good a solution is for its time target, lower is better: one within a second of the target
-/// (the timetable is kept) beats one that is not; among those, the energy moved to the target
-/// time with the time price (`dE = -lambda dT`); among the others, the time error.
-fn score(dt: f64, energy_j: f64, lambda: f64) -> (bool, f64) {
-    if dt.abs() <= 1.0 {
+/// How good a solution is for its time target, lower is better: one within the tolerance `tol`
+/// (or at least a second) of the target beats one that is not; among those, the energy moved to
+/// the target time with the time price (`dE = -lambda dT`); among the others, the time error.
+fn score(dt: f64, energy_j: f64, lambda: f64, tol: f64) -> (bool, f64) {
+    if dt.abs() <= tol.max(1.0) {
         (false, energy_j + lambda * dt)
     } else {
         (true, dt.abs())
@@ -731,33 +877,45 @@ fn plan_group(driver: &Driver, line: &Line, cases: &[Case], total: f64, cost: St
     // neutral section climbed on its long steps) the fine level searches the full range
     let cos: Vec<Coarse> = cases.par_iter().map(|c| Coarse::new(driver, line, c, res)).collect();
     let mut cdps: Vec<Dp> = cos.par_iter().map(|co| co.dp(driver, cost, res)).collect();
-    let (mut centers, mut lambda, mut w): (Vec<Vec<f64>>, f64, f64) = match fit_all(&mut cdps, total, tol.max(1.0), start, 4.0, 12) {
-        Ok(cs) => (cases.iter().zip(&cos).zip(&cs).map(|((c, co), s)| co.on_fine_grid(c, &s.run.v)).collect(), cs[0].lambda_w, res.band_mps),
-        Err(_) => (cases.iter().map(|c| c.all_out.v.clone()).collect(), start, f64::INFINITY),
+    let coarse = fit_all(&mut cdps, cases, total, tol.max(1.0), false, start, 4.0, 12).map(Fit::closest);
+    let (mut centers, mut lambda, mut w): (Vec<Vec<f64>>, f64, f64) = match coarse {
+        Ok(Some((_, lam, cs))) => (cases.iter().zip(&cos).zip(&cs).map(|((c, co), s)| co.on_fine_grid(c, &s.run.v)).collect(), lam, res.band_mps),
+        _ => (cases.iter().map(|c| c.all_out.v.clone()).collect(), start, f64::INFINITY),
     };
     let lambda_coarse = lambda;
     let mut round = 0;
     let mut best: Option<((bool, f64), Vec<Solution>)> = None;
+    // the closest early drive of the fits (one section: what a slower drive may start from)
+    let mut early: Option<(f64, Solution)> = None;
     loop {
         let bands: Vec<(Vec<f64>, Vec<f64>)> = cases.iter().zip(&centers).map(|(c, v)| band(c, v, w)).collect();
         let mut fdps: Vec<Dp> =
             cases.par_iter().zip(bands.par_iter()).map(|(c, (lo, hi))| Dp::new(driver, c.grid, &c.all_out.v, cost, lo, hi, res.speed_step_mps)).collect();
         // later rounds start from a time price that is nearly right
         let grow = if round == 0 { 1.25 } else { 1.05 };
-        match fit_all(&mut fdps, total, tol, lambda, grow, 20) {
-            Ok(sols) => {
+        match fit_all(&mut fdps, cases, total, tol, true, lambda, grow, 20) {
+            Ok(mut fit) => {
                 round += 1;
+                let mixed = fit.mixed.take();
+                if let (Some((err, _, e)), [_]) = (&fit.early, cases) {
+                    if early.as_ref().is_none_or(|x| err.abs() < x.0.abs()) {
+                        early = Some((*err, e[0].clone()));
+                    }
+                }
+                let Some((_, lam, sols)) = fit.closest() else { break };
                 let touching = cases.iter().zip(&bands).zip(&sols).any(|((c, b), s)| touches(c, b, &s.run.v));
                 let done = round == BAND_ROUNDS || w.is_infinite() || !touching;
-                lambda = sols[0].lambda_w;
+                lambda = lam;
                 // a time price far from the coarse level's: the band held the fine level in
                 // another basin (near-equivalent drives on long sections with large margins);
                 // the full range settles it
                 let misled = (lambda / lambda_coarse).ln().abs() > 1.5f64.ln();
                 centers = sols.iter().map(|s| s.run.v.clone()).collect();
+                // the drive to the time: the optimum itself, or the two nearest mixed
+                let sols = mixed.unwrap_or(sols);
                 let t: f64 = sols.iter().map(|s| s.run.time_s).sum();
                 let e: f64 = sols.iter().map(|s| s.energy_j).sum();
-                let sc = score(t - total, e, lambda);
+                let sc = score(t - total, e, lambda, tol);
                 if best.as_ref().is_none_or(|b| sc < b.0) {
                     best = Some((sc, sols));
                 }
@@ -774,9 +932,16 @@ fn plan_group(driver: &Driver, line: &Line, cases: &[Case], total: f64, cost: St
         }
     }
     let mut sols = best.map(|b| b.1).ok_or_else(|| Error::Simulation("energy-optimal planning found no solution".into()))?;
-    // one section the time price could not bring to its time: slowed down to it
+    // one section the time price could not bring to its time: its early drive held under a
+    // speed cap, or else slowed down to it
     if let [c] = cases {
-        if (sols[0].run.time_s - total).abs() > tol.max(1.0) {
+        let miss = (sols[0].run.time_s - total).abs();
+        if miss > tol {
+            if let Some(sol) = early.and_then(|e| capped_early(driver, c, cost, &e.1, total, tol)) {
+                return Ok(vec![sol]);
+            }
+        }
+        if miss > tol.max(1.0) {
             let closest = sols.remove(0);
             return Ok(vec![slow_down(driver, c, cost, res, total, tol, closest)?]);
         }
@@ -784,15 +949,70 @@ fn plan_group(driver: &Driver, line: &Line, cases: &[Case], total: f64, cost: St
     Ok(sols)
 }
 
+/// The drive `v` held under the speed `cap`: at each step the least of its own next speed, the
+/// cap and what full traction reaches from the speed the train has, at least what full braking
+/// leaves. `None` where it stalls or cannot stop at the end.
+fn clip(driver: &Driver, g: &SectionGrid, u: &[f64], v: &[f64], cap: f64) -> Option<Vec<f64>> {
+    let n = g.steps();
+    let mut w = Vec::with_capacity(n + 1);
+    w.push(0.0);
+    for k in 0..n {
+        let r = reach(driver, g, u, k, w[k]);
+        if k + 1 == n {
+            if r.lowest > STOPPED_MPS {
+                return None;
+            }
+            w.push(0.0);
+            break;
+        }
+        let v1 = v[k + 1].min(cap).min(r.highest).max(r.lowest);
+        if v1 <= 0.0 {
+            return None;
+        }
+        w.push(v1);
+    }
+    Some(w)
+}
+
+/// The early drive `early` held under the speed cap that brings it to `target` within `tol`
+/// (bisection), where that is as good as the optimum: within [`MIX_SLACK`] of the least energy
+/// that the early drive's time price allows at the target (see [`mix_to_time`]).
+fn capped_early(driver: &Driver, c: &Case, cost: StepCost, early: &Solution, target: f64, tol: f64) -> Option<Solution> {
+    let (g, u) = (c.grid, &c.all_out.v);
+    let top = early.run.v.iter().copied().fold(0.0, f64::max);
+    // time error under a cap; a cap too low to get through counts as late
+    let err = |cap: f64| clip(driver, g, u, &early.run.v, cap).map(|v| (running_time(g, &v) - target, v));
+    let (mut lo, mut hi) = (0.0, top);
+    let mut found = None;
+    for _ in 0..60 {
+        let cap = 0.5 * (lo + hi);
+        match err(cap) {
+            Some((e, v)) if e.abs() <= tol => {
+                found = Some(v);
+                break;
+            }
+            Some((e, _)) if e < 0.0 => hi = cap,
+            _ => lo = cap,
+        }
+        if hi - lo <= 1e-9 * top {
+            break;
+        }
+    }
+    let sol = trace(driver.veh, g, cost, found?, early.lambda_w);
+    let bound = early.energy_j + early.lambda_w * (early.run.time_s - sol.run.time_s);
+    (sol.energy_j <= bound + MIX_SLACK * early.energy_j.abs()).then_some(sol)
+}
+
 /// Brings a section's drive to its scheduled time where the time price cannot: the least energy
 /// comes faster than the timetable asks (steep descents with a large margin: braking is free at
 /// the wheel, so slower drives at that energy are as good, and no positive time price slows the
-/// optimum down), or the time jumps over the target as the price changes (two near-equivalent
-/// drives, such as taking a climb at speed or not, and no price prefers one in between). From the
-/// closest drive's time price, raised until the drive is early, a speed cap over the section,
-/// found by bisection, gives the drive of least `energy + lambda * time` under it that takes the
-/// scheduled time. The cap gives way where the train needs more speed to reach the stop at all
-/// (momentum for a neutral section on a climb). Returns the drive closest to the time.
+/// optimum down), or the time jumps over the target as the price changes, and neither the two
+/// sides' mix ([`mix_to_time`]) nor the early drive under a cap ([`capped_early`]) is as good as
+/// the optimum. From the closest drive's time price, raised until the drive is early, a speed cap
+/// over the section, found by bisection, gives the drive of least `energy + lambda * time` under
+/// it that takes the scheduled time (one table per cap: the last resort). The cap gives way where
+/// the train needs more speed to reach the stop at all (momentum for a neutral section on a
+/// climb). Returns the drive closest to the time.
 fn slow_down(driver: &Driver, c: &Case, cost: StepCost, res: &Resolution, target: f64, tol: f64, closest: Solution) -> Result<Solution> {
     let u = &c.all_out.v;
     let n = u.len();
@@ -850,12 +1070,83 @@ fn slow_down(driver: &Driver, c: &Case, cost: StepCost, res: &Resolution, target
 }
 
 /// Fits one `lambda` for all sections to their total time.
-fn fit_all(dps: &mut [Dp], total: f64, tol: f64, start: f64, grow: f64, max_iter: usize) -> Result<Vec<Solution>> {
+/// Fits one `lambda` for all sections to their total time; `mix`: drives on either side of the
+/// target mixed to it ([`mix_to_time`]) once they are `MIX_SPAN_S` apart, else none.
+#[allow(clippy::too_many_arguments)] // the sections, their time, the search's tolerances and start
+fn fit_all<'a>(dps: &mut [Dp<'a>], cases: &[Case], total: f64, tol: f64, mix: bool, start: f64, grow: f64, max_iter: usize) -> Result<Fit<Vec<Solution>>> {
     use rayon::prelude::*;
-    let (_, sols) = fit_lambda(total, tol, start, grow, max_iter, |lam| {
-        let sols: Vec<Solution> = dps.par_iter_mut().map(|dp| dp.solve(lam)).collect::<Result<_>>()?;
-        let t = sols.iter().map(|s| s.run.time_s).sum();
-        Ok((t, sols))
-    })?;
-    Ok(sols)
+    let (driver, cost) = (dps[0].driver, dps[0].cost);
+    let span = if mix { MIX_SPAN_S } else { -1.0 };
+    fit_lambda(
+        total,
+        tol,
+        span,
+        start,
+        grow,
+        max_iter,
+        |lam| {
+            let sols: Vec<Solution> = dps.par_iter_mut().map(|dp| dp.solve(lam)).collect::<Result<_>>()?;
+            let t = sols.iter().map(|s| s.run.time_s).sum();
+            Ok((t, sols))
+        },
+        |fit| mix_to_time(driver, cases, cost, fit, total, tol),
+    )
+}
+
+/// Drives on either side of the target are mixed once they are this close in time, s.
+const MIX_SPAN_S: f64 = 2.0;
+/// A mix is taken when its energy is within this fraction of the least any drive can need at the
+/// target time (as the two sides' time prices bound it): 0.1 %, the accuracy asked of the planner
+/// against an independent optimum. Most mixes come within 0.01 %.
+const MIX_SLACK: f64 = 1e-3;
+
+/// The sections' drives mixed between the late and the early side of a fit ([`blend`], one
+/// `theta` for all) to the total time `target` within `tol`, where the mix is as good as the
+/// optimum: no more than [`MIX_SLACK`] above the lower bound that the sides' time prices give at
+/// the target (a drive optimal at price `lambda` with time `t` and energy `E` shows that no drive
+/// of time `T` needs less than `E + lambda (t - T)`).
+fn mix_to_time(driver: &Driver, cases: &[Case], cost: StepCost, fit: &Fit<Vec<Solution>>, target: f64, tol: f64) -> Option<Vec<Solution>> {
+    let (_, la, a) = fit.late.as_ref()?;
+    let (_, lb, b) = fit.early.as_ref()?;
+    // the time of the plain mix (squared speeds mixed, not yet kept within reach)
+    let plain = |theta: f64| -> f64 {
+        cases
+            .iter()
+            .zip(a.iter().zip(b))
+            .map(|(c, (sa, sb))| {
+                let m = |k: usize| ((1.0 - theta) * sa.run.v[k] * sa.run.v[k] + theta * sb.run.v[k] * sb.run.v[k]).sqrt();
+                (0..c.grid.steps()).map(|k| 2.0 * (c.grid.s[k + 1] - c.grid.s[k]) / (m(k) + m(k + 1))).sum::<f64>()
+            })
+            .sum()
+    };
+    // theta for the target less what keeping the steps within reach adds, a few times over
+    let mut offset = 0.0;
+    let mut found = None;
+    for _ in 0..4 {
+        let want = target - offset;
+        let (g0, g1) = (plain(0.0) - want, plain(1.0) - want);
+        if g0 < 0.0 || g1 > 0.0 {
+            return None;
+        }
+        let mut theta = 0.0;
+        let _ = crate::numeric::illinois(0.0, g0, 1.0, g1, 1e-3 * tol, 1e-12, 60, |x| {
+            theta = x;
+            Ok::<_, std::convert::Infallible>(plain(x) - want)
+        });
+        let v: Vec<Vec<f64>> =
+            cases.iter().zip(a.iter().zip(b)).map(|(c, (sa, sb))| blend(driver, c.grid, &c.all_out.v, &sa.run.v, &sb.run.v, theta)).collect::<Option<_>>()?;
+        let t: f64 = cases.iter().zip(&v).map(|(c, v)| running_time(c.grid, v)).sum();
+        if (t - target).abs() <= tol {
+            found = Some((theta, v));
+            break;
+        }
+        offset = t - plain(theta);
+    }
+    let (theta, v) = found?;
+    let lambda = (1.0 - theta) * la + theta * lb;
+    let sols: Vec<Solution> = cases.iter().zip(v).map(|(c, v)| trace(driver.veh, c.grid, cost, v, lambda)).collect();
+    let total = |s: &[Solution]| -> (f64, f64) { (s.iter().map(|x| x.run.time_s).sum(), s.iter().map(|x| x.energy_j).sum()) };
+    let ((ta, ea), (tb, eb), (t, e)) = (total(a), total(b), total(&sols));
+    let bound = (ea + la * (ta - t)).max(eb + lb * (tb - t));
+    (e <= bound + MIX_SLACK * ea.abs().max(eb.abs())).then_some(sols)
 }

@@ -5,6 +5,8 @@ use railwatt_core::spec::{ProfileSpec, SimulationOptions, TopologySpec, TrainSpe
 use railwatt_core::{simulate_profile, Model, Results};
 use std::path::PathBuf;
 
+pub mod reference_dp;
+
 pub fn library() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../python/railwatt/library")
 }
@@ -156,6 +158,23 @@ pub fn trapezoid(v: f64, a: f64, cruise_s: f64, b: f64) -> ProfileSpec {
 }
 
 /// A track from a CSV file in the manual's Table 1 layout (empty cells: absent).
+/// The energy-optimal planner's hardest known case: 850 t, linear effort 450 kN at standstill to
+/// 180 kN at 300 km/h, Davis 5525 N + 244.8 N/(m/s) + 13.2 N/(m/s)^2, 0.5 m/s2 braking, 10 km at
+/// +20 per mille with a stop at the end (the running time jumps with the time price). The track
+/// has no running time yet.
+pub fn pathological_climb() -> (railwatt_core::vehicle::Vehicle, railwatt_core::spec::track::TrackSpec) {
+    let spec = r#"{"mass_t": 850, "rotating_mass_factor": 0.0, "length_m": 200, "traction_mass_t": 850, "wheel_diameter_m": 0.92,
+        "max_speed_kmh": 300,
+        "resistance": {"form": "davis", "c0_kn": 5.525, "c1_kn_per_kmh": 0.068, "c2_kn_per_kmh2": 0.0010185185185185185},
+        "traction_effort": {"form": "table", "speed_kmh": [0, 300], "force_kn": [450, 180]},
+        "brake_effort": {"form": "parametric", "max_force_kn": 300, "max_power_kw": 10000},
+        "adhesion": {"traction_mu": 1.0, "braking_mu": 1.0},
+        "comfort": {"max_acceleration_mps2": 1.0, "max_deceleration_mps2": 0.5}}"#;
+    let vs: railwatt_core::spec::VehicleSpec = serde_json::from_str(spec).expect("vehicle");
+    let track = track_csv("stop,distance_km,speed_limit_kmh,height_m\nA,0,300,0\nB,10,300,200\n", "pathological climb");
+    (railwatt_core::vehicle::Vehicle::from_spec(&vs), track)
+}
+
 pub fn track_csv(text: &str, name: &str) -> railwatt_core::spec::track::TrackSpec {
     use railwatt_core::spec::track::{TrackRow, TrackSpec};
     let mut lines = text.lines();

@@ -1,0 +1,119 @@
+//! The tests' reference for the energy-optimal planner: a plain dynamic programme, written apart
+//! from the planner's own (shared by the tests and the family benchmark).
+
+use railwatt_core::vehicle::Vehicle;
+
+/// The reference: a plain dynamic programme over a uniform speed grid of `h` m/s (every grid speed
+/// up to the all-out speed, which bounds every trajectory, and the all-out speed itself), with
+/// `m + 1` evenly spaced end speeds between the service brake and full traction plus exact
+/// coasting and holding as controls, the cost-to-go interpolated linearly in speed, and the time
+/// price bisected in its logarithm. Slow, simple, and independent of the planner's own DP (its
+/// bands, levels, stored transitions and `v^2` interpolation); it shares only the physics: the
+/// planner's step rules (full traction, coasting, service brake) and the forces of a step.
+/// Returns (time s, wheel traction energy J) at the scheduled time.
+pub fn reference(veh: &Vehicle, k: &railwatt_core::spec::track::TrackSpec, h: f64, m: usize, step_m: f64) -> (f64, f64) {
+    use railwatt_core::planner::line::{Line, SectionGrid};
+    use railwatt_core::planner::section::{DriveParams, Driver, SectionRun};
+    let line = Line::new(k);
+    let (ia, sa) = line.stations[0];
+    let (ib, sb) = line.stations[1];
+    let scheduled = k.scheduled_s(ia, ib);
+    let (a_max, b) = veh.comfort.unwrap();
+    let d = Driver { veh, a_max, b, remotor_fraction: 0.5, p_max_unelectrified: f64::INFINITY };
+    let g = SectionGrid::new(&line, veh, sa, sb, step_m);
+    let n = g.steps();
+    let mut env = Vec::new();
+    d.envelope(&g, &mut env);
+    let mut ao = SectionRun::default();
+    d.run(&g, DriveParams { p_va: 1.0, b_c: None }, &env, &mut ao);
+    let u = ao.v.clone();
+    // states of point k: 0, h, 2h, ... below u[k], and u[k]
+    let states: Vec<Vec<f64>> = u
+        .iter()
+        .map(|&top| {
+            let mut s: Vec<f64> = (0..).map(|i| i as f64 * h).take_while(|&v| v < top - 1e-9).collect();
+            s.push(top);
+            s
+        })
+        .collect();
+    let interp = |j: &[f64], sp: &[f64], v: f64| -> f64 {
+        if v > sp[sp.len() - 1] + 1e-9 {
+            return f64::INFINITY;
+        }
+        if sp.len() == 1 {
+            return j[0];
+        }
+        let i = ((v / h).floor() as usize).min(sp.len() - 2);
+        let w = ((v - sp[i]) / (sp[i + 1] - sp[i])).clamp(0.0, 1.0);
+        if w == 0.0 {
+            j[i]
+        } else {
+            (1.0 - w) * j[i] + w * j[i + 1]
+        }
+    };
+    let step = |kk: usize, v0: f64, v1: f64| -> (f64, f64) {
+        let ds = g.s[kk + 1] - g.s[kk];
+        let dt = 2.0 * ds / (v0 + v1);
+        let a = (v1 - v0) / dt;
+        let f: f64 = veh.step_forces(a, 0.5 * (v0 + v1), g.tunnel[kk], g.gradient_permille[kk], g.radius[kk]).iter().sum();
+        (f.max(0.0) * ds, dt)
+    };
+    let controls = |kk: usize, v0: f64| -> Vec<f64> {
+        let ds = g.s[kk + 1] - g.s[kk];
+        if kk + 1 == n {
+            return if d.brake_step(&g, kk, v0, ds).min(d.coast_step(&g, kk, v0, ds)) <= 1e-6 && v0 > 0.0 { vec![0.0] } else { vec![] };
+        }
+        let coast = d.coast_step(&g, kk, v0, ds);
+        let hi = if g.neutral[kk] { coast } else { d.traction_step(&g, kk, v0, ds, u[kk + 1]) }.min(u[kk + 1]);
+        let lo = d.brake_step(&g, kk, v0, ds).min(coast).min(hi);
+        let mut c: Vec<f64> = (0..=m).map(|i| lo + (hi - lo) * i as f64 / m as f64).collect();
+        c.extend([coast, v0].into_iter().filter(|&x| x >= lo && x <= hi));
+        c.retain(|&x| x > 0.0 || v0 > 0.0);
+        c
+    };
+    let solve = |lam: f64| -> (f64, f64) {
+        let mut j: Vec<Vec<f64>> = states.iter().map(|s| vec![f64::INFINITY; s.len()]).collect();
+        j[n][0] = 0.0;
+        for kk in (0..n).rev() {
+            for (i, &v0) in states[kk].iter().enumerate() {
+                let mut best = f64::INFINITY;
+                for v1 in controls(kk, v0) {
+                    let (e, dt) = step(kk, v0, v1);
+                    best = best.min(e + lam * dt + interp(&j[kk + 1], &states[kk + 1], v1));
+                }
+                j[kk][i] = best;
+            }
+        }
+        let (mut v, mut t, mut e) = (0.0, 0.0, 0.0);
+        for kk in 0..n {
+            let mut best = (f64::INFINITY, 0.0, 0.0, 0.0);
+            for v1 in controls(kk, v) {
+                let (ek, dt) = step(kk, v, v1);
+                let val = ek + lam * dt + interp(&j[kk + 1], &states[kk + 1], v1);
+                if val < best.0 {
+                    best = (val, v1, ek, dt);
+                }
+            }
+            assert!(best.0.is_finite(), "reference stuck at step {kk}");
+            v = best.1;
+            e += best.2;
+            t += best.3;
+        }
+        (t, e)
+    };
+    let (mut lo, mut hi) = (1e3f64.ln(), 1e9f64.ln());
+    let mut out = solve(lo.exp());
+    for _ in 0..60 {
+        let x = 0.5 * (lo + hi);
+        out = solve(x.exp());
+        if (out.0 - scheduled).abs() <= 0.02 {
+            break;
+        }
+        if out.0 > scheduled {
+            lo = x;
+        } else {
+            hi = x;
+        }
+    }
+    out
+}
