@@ -73,7 +73,7 @@ case "${1:-}" in
     ;;
   bench)
     setup release
-    cargo bench -p railwatt-core --bench chain --bench planner --bench variant
+    cargo bench -p railwatt-core --bench chain --bench planner --bench variant --bench optimal_family
     "$VENV/bin/python" benchmarks/bench_simulate.py
     "$VENV/bin/python" benchmarks/bench_sweep.py
     "$VENV/bin/python" benchmarks/bench_long_profile.py
