@@ -197,7 +197,7 @@ fn main() {
         while grade > 1.0 && got.is_none() {
             let mut r = Rng(seed);
             let k = random_section(&mut r, km, grade);
-            got = measure(&vehicles[which], &k, margin, i % 5 == 0 || only.is_some(), reference || only.is_some());
+            got = measure(&vehicles[which], &k, margin, i % 5 == 0, reference);
             grade *= 0.5;
         }
         match got {

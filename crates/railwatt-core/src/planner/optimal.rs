@@ -33,8 +33,10 @@
 //! time within the tolerance. The mix is taken when its energy is within 0.1 % of the least any
 //! drive of that time can need by the two drives' time prices (a drive optimal at price `lambda`
 //! with time `t` and energy `E` shows that none of time `T` needs less than `E + lambda (t - T)`).
-//! A drive that comes early at every price (free braking on steep descents) is held under a speed
-//! cap instead; a speed-capped DP, one table per cap, is the last resort.
+//! A drive that comes early at every price (free braking on steep descents) is recognised by its
+//! time, unchanged over three steps of the price, and held under a speed cap instead; failing
+//! that, a speed-capped DP, searched in a band around the early drive under the cap (re-centred
+//! where it binds, the full range last).
 //!
 //! Objectives: traction energy at the wheel (regeneration not credited, as other tools count it),
 //! or net energy at the pantograph through the train's chain ([`PantographMap`]).
@@ -707,6 +709,9 @@ fn fit_lambda<S>(
         let step = grow.ln() * g0.signum();
         let (mut xa, mut ga) = (x0, g0);
         let (xb, gb);
+        // steps in a row that left the time as it was: the same drive at every price from there
+        // on (early at every price on a section that coasts down to its stop), so no sign change
+        let mut same = 0;
         loop {
             let x = xa + step;
             if x > x_max || x < x_min {
@@ -714,6 +719,10 @@ fn fit_lambda<S>(
             }
             let g = try_x(x, &mut fit)?;
             if g == 0.0 {
+                break 'search;
+            }
+            same = if (g - ga).abs() <= 1e-9 * (1.0 + g.abs()) { same + 1 } else { 0 };
+            if same >= 3 {
                 break 'search;
             }
             if (g > 0.0) == (g0 > 0.0) {
@@ -897,6 +906,8 @@ fn plan_group(driver: &Driver, line: &Line, cases: &[Case], total: f64, cost: St
             Ok(mut fit) => {
                 round += 1;
                 let mixed = fit.mixed.take();
+                // without drives on both sides the price says nothing of the section
+                let fitted = fit.bracket().is_some();
                 if let (Some((err, _, e)), [_]) = (&fit.early, cases) {
                     if early.as_ref().is_none_or(|x| err.abs() < x.0.abs()) {
                         early = Some((*err, e[0].clone()));
@@ -909,7 +920,7 @@ fn plan_group(driver: &Driver, line: &Line, cases: &[Case], total: f64, cost: St
                 // a time price far from the coarse level's: the band held the fine level in
                 // another basin (near-equivalent drives on long sections with large margins);
                 // the full range settles it
-                let misled = (lambda / lambda_coarse).ln().abs() > 1.5f64.ln();
+                let misled = fitted && (lambda / lambda_coarse).ln().abs() > 1.5f64.ln();
                 centers = sols.iter().map(|s| s.run.v.clone()).collect();
                 // the drive to the time: the optimum itself, or the two nearest mixed
                 let sols = mixed.unwrap_or(sols);
@@ -949,14 +960,14 @@ fn plan_group(driver: &Driver, line: &Line, cases: &[Case], total: f64, cost: St
     Ok(sols)
 }
 
-/// The drive `v` held under the speed `cap`: at each step the least of its own next speed, the
-/// cap and what full traction reaches from the speed the train has, at least what full braking
-/// leaves. `None` where it stalls or cannot stop at the end.
-fn clip(driver: &Driver, g: &SectionGrid, u: &[f64], v: &[f64], cap: f64) -> Option<Vec<f64>> {
+/// The drive `v` held under the speed `cap` from grid point `from` on: at each step the least of
+/// its own next speed, the cap and what full traction reaches from the speed the train has, at
+/// least what full braking leaves. `None` where it stalls or cannot stop at the end.
+fn clip(driver: &Driver, g: &SectionGrid, u: &[f64], v: &[f64], cap: f64, from: usize) -> Option<Vec<f64>> {
     let n = g.steps();
     let mut w = Vec::with_capacity(n + 1);
-    w.push(0.0);
-    for k in 0..n {
+    w.extend_from_slice(&v[..=from.min(n - 1)]);
+    for k in w.len() - 1..n {
         let r = reach(driver, g, u, k, w[k]);
         if k + 1 == n {
             if r.lowest > STOPPED_MPS {
@@ -976,31 +987,38 @@ fn clip(driver: &Driver, g: &SectionGrid, u: &[f64], v: &[f64], cap: f64) -> Opt
 
 /// The early drive `early` held under the speed cap that brings it to `target` within `tol`
 /// (bisection), where that is as good as the optimum: within [`MIX_SLACK`] of the least energy
-/// that the early drive's time price allows at the target (see [`mix_to_time`]).
+/// that the early drive's time price allows at the target (see [`mix_to_time`]). The cap holds
+/// over the whole section, or else only after the drive's last traction (where braking earlier
+/// costs nothing at the wheel: the momentum kept would be braked away before the stop anyway).
 fn capped_early(driver: &Driver, c: &Case, cost: StepCost, early: &Solution, target: f64, tol: f64) -> Option<Solution> {
     let (g, u) = (c.grid, &c.all_out.v);
-    let top = early.run.v.iter().copied().fold(0.0, f64::max);
-    // time error under a cap; a cap too low to get through counts as late
-    let err = |cap: f64| clip(driver, g, u, &early.run.v, cap).map(|v| (running_time(g, &v) - target, v));
-    let (mut lo, mut hi) = (0.0, top);
-    let mut found = None;
-    for _ in 0..60 {
-        let cap = 0.5 * (lo + hi);
-        match err(cap) {
-            Some((e, v)) if e.abs() <= tol => {
-                found = Some(v);
+    let v = &early.run.v;
+    let last_traction = early.run.drive.iter().rposition(|d| matches!(d, Drive::Accelerate | Drive::Cruise)).map_or(0, |k| k + 1);
+    let starts = if last_traction > 0 { vec![0, last_traction] } else { vec![0] };
+    starts.into_iter().find_map(|from| {
+        let top = v[from..].iter().copied().fold(0.0, f64::max);
+        // time error under a cap; a cap too low to get through counts as late
+        let err = |cap: f64| clip(driver, g, u, v, cap, from).map(|w| (running_time(g, &w) - target, w));
+        let (mut lo, mut hi) = (0.0, top);
+        let mut found = None;
+        for _ in 0..60 {
+            let cap = 0.5 * (lo + hi);
+            match err(cap) {
+                Some((e, w)) if e.abs() <= tol => {
+                    found = Some(w);
+                    break;
+                }
+                Some((e, _)) if e < 0.0 => hi = cap,
+                _ => lo = cap,
+            }
+            if hi - lo <= 1e-9 * top {
                 break;
             }
-            Some((e, _)) if e < 0.0 => hi = cap,
-            _ => lo = cap,
         }
-        if hi - lo <= 1e-9 * top {
-            break;
-        }
-    }
-    let sol = trace(driver.veh, g, cost, found?, early.lambda_w);
-    let bound = early.energy_j + early.lambda_w * (early.run.time_s - sol.run.time_s);
-    (sol.energy_j <= bound + MIX_SLACK * early.energy_j.abs()).then_some(sol)
+        let sol = trace(driver.veh, g, cost, found?, early.lambda_w);
+        let bound = early.energy_j + early.lambda_w * (early.run.time_s - sol.run.time_s);
+        (sol.energy_j <= bound + MIX_SLACK * early.energy_j.abs()).then_some(sol)
+    })
 }
 
 /// Brings a section's drive to its scheduled time where the time price cannot: the least energy
@@ -1010,9 +1028,10 @@ fn capped_early(driver: &Driver, c: &Case, cost: StepCost, early: &Solution, tar
 /// sides' mix ([`mix_to_time`]) nor the early drive under a cap ([`capped_early`]) is as good as
 /// the optimum. From the closest drive's time price, raised until the drive is early, a speed cap
 /// over the section, found by bisection, gives the drive of least `energy + lambda * time` under
-/// it that takes the scheduled time (one table per cap: the last resort). The cap gives way where
-/// the train needs more speed to reach the stop at all (momentum for a neutral section on a
-/// climb). Returns the drive closest to the time.
+/// it that takes the scheduled time (one band table per cap, re-centred where the band binds, the
+/// full range last: the last resort). The cap gives way where the train needs more speed to reach
+/// the stop at all (momentum for a neutral section on a climb). Returns the drive closest to the
+/// time.
 fn slow_down(driver: &Driver, c: &Case, cost: StepCost, res: &Resolution, target: f64, tol: f64, closest: Solution) -> Result<Solution> {
     let u = &c.all_out.v;
     let n = u.len();
@@ -1024,27 +1043,51 @@ fn slow_down(driver: &Driver, c: &Case, cost: StepCost, res: &Resolution, target
     // a small positive price at least: ties between drives of equal energy go to the faster
     let mut lambda = closest.lambda_w.max(1.0);
     let mut best = closest;
-    let mut dp = Dp::new(driver, c.grid, u, cost, &lo_k, &capped(top), res.speed_step_mps);
-    let mut early = false;
-    for _ in 0..40 {
-        let Ok(sol) = dp.solve(lambda) else { return Ok(best) };
-        early = sol.run.time_s <= target;
-        if miss(&sol) < miss(&best) {
-            best = sol;
+    // a late drive: the price raised until it is early (over the full range)
+    if best.run.time_s > target {
+        let mut dp = Dp::new(driver, c.grid, u, cost, &lo_k, &capped(top), res.speed_step_mps);
+        let mut early = false;
+        for _ in 0..40 {
+            let Ok(sol) = dp.solve(lambda) else { return Ok(best) };
+            early = sol.run.time_s <= target;
+            if miss(&sol) < miss(&best) {
+                best = sol;
+            }
+            if early {
+                break;
+            }
+            lambda *= 1.05;
         }
-        if early {
-            break;
+        if !early || miss(&best) <= tol {
+            return Ok(best);
         }
-        lambda *= 1.05;
     }
-    if !early || miss(&best) <= tol {
-        return Ok(best);
-    }
+    // the cap's drive searched in a band around the early drive held under the cap (the full
+    // range where the band has no way through)
+    let early = best.run.v.clone();
+    let w = 2.0 * res.band_mps;
+    let capped_dp = |cap: f64| -> Result<Solution> {
+        let hi_k = capped(cap);
+        let mut center = clip(driver, c.grid, u, &early, cap, 0).unwrap_or_else(|| early.iter().zip(&hi_k).map(|(v, h)| v.min(*h)).collect());
+        // re-centred where the band held the drive (an edge that is not the cap or the physics)
+        for _ in 0..BAND_ROUNDS {
+            let (lo, hi): (Vec<f64>, Vec<f64>) = (0..n).map(|k| ((center[k] - w).max(0.0).min(hi_k[k]), (center[k] + w).min(hi_k[k]))).unzip();
+            let Ok(sol) = Dp::new(driver, c.grid, u, cost, &lo, &hi, res.speed_step_mps).solve(lambda) else { break };
+            let held = (1..n - 1).any(|k| {
+                let eps = 1e-9 * (1.0 + u[k]);
+                (lo[k] > eps && sol.run.v[k] <= lo[k] + eps) || (hi[k] < hi_k[k] - eps && sol.run.v[k] >= hi[k] - eps)
+            });
+            if !held {
+                return Ok(sol);
+            }
+            center = sol.run.v;
+        }
+        Dp::new(driver, c.grid, u, cost, &lo_k, &hi_k, res.speed_step_mps).solve(lambda)
+    };
     let (mut lo, mut hi) = (0.0, top);
     for _ in 0..30 {
         let cap = 0.5 * (lo + hi);
-        dp = Dp::new(driver, c.grid, u, cost, &lo_k, &capped(cap), res.speed_step_mps);
-        match dp.solve(lambda) {
+        match capped_dp(cap) {
             Ok(sol) => {
                 let dt = sol.run.time_s - target;
                 if dt > 0.0 {
