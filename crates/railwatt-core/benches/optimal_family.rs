@@ -5,6 +5,9 @@
 //! grid and its halving; on the short sections also the gap to the tests' plain reference DP.
 //!
 //! `cargo bench --bench optimal_family` runs it all; under `cargo test` it plans three sections.
+//! Environment: `FAMILY_ONLY=i` plans random section `i` alone, `FAMILY_NO_REFERENCE=1` skips the
+//! reference DP (minutes on the high-speed sections), `FAMILY_VERBOSE=1` names the sections the
+//! trains cannot run.
 
 mod common;
 
