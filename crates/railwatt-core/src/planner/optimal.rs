@@ -344,32 +344,35 @@ fn trace(veh: &Vehicle, g: &SectionGrid, cost: StepCost, v: Vec<f64>, lambda: f6
     Solution { run, energy_j: e, lambda_w: lambda }
 }
 
-/// The drive between two drives of a section, `a` at `theta = 0` and `b` at 1: the squared speeds
-/// mixed at every grid point (so that the accelerations mix too), each step kept within what the
-/// train can reach from the speed it actually has (a mix of two feasible steps can exceed the
-/// effort curve a little where it is convex in the squared speed). `None` where the mix stalls
-/// or cannot stop at the end.
-fn blend(driver: &Driver, g: &SectionGrid, u: &[f64], a: &[f64], b: &[f64], theta: f64) -> Option<Vec<f64>> {
+/// The drive that goes for the speed `want(k)` at every grid point `k` after its first points
+/// `start` (taken as they are, from the standstill at the start): each step kept within what the
+/// train can reach from the speed it has, and stopped at the end. `None` where it stalls or
+/// cannot stop.
+fn follow(driver: &Driver, g: &SectionGrid, u: &[f64], start: &[f64], want: impl Fn(usize) -> f64) -> Option<Vec<f64>> {
     let n = g.steps();
     let mut v = Vec::with_capacity(n + 1);
-    v.push(0.0);
-    for k in 0..n {
+    v.extend_from_slice(start);
+    for k in v.len() - 1..n - 1 {
         let r = reach(driver, g, u, k, v[k]);
-        if k + 1 == n {
-            if r.lowest > STOPPED_MPS {
-                return None;
-            }
-            v.push(0.0);
-            break;
-        }
-        let mix = ((1.0 - theta) * a[k + 1] * a[k + 1] + theta * b[k + 1] * b[k + 1]).sqrt();
-        let v1 = mix.clamp(r.lowest, r.highest.max(r.lowest));
+        let v1 = want(k + 1).min(r.highest).max(r.lowest);
         if v1 <= 0.0 {
             return None;
         }
         v.push(v1);
     }
-    Some(v)
+    // the last step: the brake must reach the stop
+    (reach(driver, g, u, n - 1, v[n - 1]).lowest <= STOPPED_MPS).then(|| {
+        v.push(0.0);
+        v
+    })
+}
+
+/// The drive between two drives of a section, `a` at `theta = 0` and `b` at 1: the squared speeds
+/// mixed at every grid point (so that the accelerations mix too), kept within reach ([`follow`]:
+/// a mix of two feasible steps can exceed the effort curve a little where it is convex in the
+/// squared speed).
+fn blend(driver: &Driver, g: &SectionGrid, u: &[f64], a: &[f64], b: &[f64], theta: f64) -> Option<Vec<f64>> {
+    follow(driver, g, u, &[0.0], |k| ((1.0 - theta) * a[k] * a[k] + theta * b[k] * b[k]).sqrt())
 }
 
 /// Running time of the speeds `v` at the grid points, s.
@@ -799,19 +802,18 @@ impl Coarse {
 }
 
 /// The fine level's speed bounds: a band of +-`w` around `center` (speeds at the fine grid's
-/// points), under the all-out speeds; the end points hold the train at rest.
-fn band(c: &Case, center: &[f64], w: f64) -> (Vec<f64>, Vec<f64>) {
-    let u = &c.all_out.v;
+/// points), under the upper bounds `u` (the all-out speeds, or those under a cap); the end points
+/// hold the train at rest.
+fn band(u: &[f64], center: &[f64], w: f64) -> (Vec<f64>, Vec<f64>) {
     let n = u.len();
     let lo = (0..n).map(|k| if k == 0 || k + 1 == n { 0.0 } else { (center[k] - w).max(0.0).min(u[k]) }).collect();
     let hi = (0..n).map(|k| if k == 0 || k + 1 == n { 0.0 } else { (center[k] + w).min(u[k]) }).collect();
     (lo, hi)
 }
 
-/// Whether a fine solution runs along an edge of its band that is not a physical bound (zero
-/// speed or the all-out speed): the band, not the physics, held it there.
-fn touches(c: &Case, (lo, hi): &(Vec<f64>, Vec<f64>), v: &[f64]) -> bool {
-    let u = &c.all_out.v;
+/// Whether a fine solution runs along an edge of its band that is not a bound of the problem
+/// (zero speed or the upper bound `u` of [`band`]): the band, not the problem, held it there.
+fn touches(u: &[f64], (lo, hi): &(Vec<f64>, Vec<f64>), v: &[f64]) -> bool {
     (1..v.len() - 1).any(|k| {
         let eps = 1e-9 * (1.0 + u[k]);
         (lo[k] > eps && v[k] <= lo[k] + eps) || (hi[k] < u[k] - eps && v[k] >= hi[k] - eps)
@@ -897,7 +899,7 @@ fn plan_group(driver: &Driver, line: &Line, cases: &[Case], total: f64, cost: St
     // the closest early drive of the fits (one section: what a slower drive may start from)
     let mut early: Option<(f64, Solution)> = None;
     loop {
-        let bands: Vec<(Vec<f64>, Vec<f64>)> = cases.iter().zip(&centers).map(|(c, v)| band(c, v, w)).collect();
+        let bands: Vec<(Vec<f64>, Vec<f64>)> = cases.iter().zip(&centers).map(|(c, v)| band(&c.all_out.v, v, w)).collect();
         let mut fdps: Vec<Dp> =
             cases.par_iter().zip(bands.par_iter()).map(|(c, (lo, hi))| Dp::new(driver, c.grid, &c.all_out.v, cost, lo, hi, res.speed_step_mps)).collect();
         // later rounds start from a time price that is nearly right
@@ -914,7 +916,7 @@ fn plan_group(driver: &Driver, line: &Line, cases: &[Case], total: f64, cost: St
                     }
                 }
                 let Some((_, lam, sols)) = fit.closest() else { break };
-                let touching = cases.iter().zip(&bands).zip(&sols).any(|((c, b), s)| touches(c, b, &s.run.v));
+                let touching = cases.iter().zip(&bands).zip(&sols).any(|((c, b), s)| touches(&c.all_out.v, b, &s.run.v));
                 let done = round == BAND_ROUNDS || w.is_infinite() || !touching;
                 lambda = lam;
                 // a time price far from the coarse level's: the band held the fine level in
@@ -960,29 +962,9 @@ fn plan_group(driver: &Driver, line: &Line, cases: &[Case], total: f64, cost: St
     Ok(sols)
 }
 
-/// The drive `v` held under the speed `cap` from grid point `from` on: at each step the least of
-/// its own next speed, the cap and what full traction reaches from the speed the train has, at
-/// least what full braking leaves. `None` where it stalls or cannot stop at the end.
+/// The drive `v` held under the speed `cap` from grid point `from` on, within reach ([`follow`]).
 fn clip(driver: &Driver, g: &SectionGrid, u: &[f64], v: &[f64], cap: f64, from: usize) -> Option<Vec<f64>> {
-    let n = g.steps();
-    let mut w = Vec::with_capacity(n + 1);
-    w.extend_from_slice(&v[..=from.min(n - 1)]);
-    for k in w.len() - 1..n {
-        let r = reach(driver, g, u, k, w[k]);
-        if k + 1 == n {
-            if r.lowest > STOPPED_MPS {
-                return None;
-            }
-            w.push(0.0);
-            break;
-        }
-        let v1 = v[k + 1].min(cap).min(r.highest).max(r.lowest);
-        if v1 <= 0.0 {
-            return None;
-        }
-        w.push(v1);
-    }
-    Some(w)
+    follow(driver, g, u, &v[..=from.min(g.steps() - 1)], |k| v[k].min(cap))
 }
 
 /// The early drive `early` held under the speed cap that brings it to `target` within `tol`
@@ -1071,13 +1053,9 @@ fn slow_down(driver: &Driver, c: &Case, cost: StepCost, res: &Resolution, target
         let mut center = clip(driver, c.grid, u, &early, cap, 0).unwrap_or_else(|| early.iter().zip(&hi_k).map(|(v, h)| v.min(*h)).collect());
         // re-centred where the band held the drive (an edge that is not the cap or the physics)
         for _ in 0..BAND_ROUNDS {
-            let (lo, hi): (Vec<f64>, Vec<f64>) = (0..n).map(|k| ((center[k] - w).max(0.0).min(hi_k[k]), (center[k] + w).min(hi_k[k]))).unzip();
-            let Ok(sol) = Dp::new(driver, c.grid, u, cost, &lo, &hi, res.speed_step_mps).solve(lambda) else { break };
-            let held = (1..n - 1).any(|k| {
-                let eps = 1e-9 * (1.0 + u[k]);
-                (lo[k] > eps && sol.run.v[k] <= lo[k] + eps) || (hi[k] < hi_k[k] - eps && sol.run.v[k] >= hi[k] - eps)
-            });
-            if !held {
+            let b = band(&hi_k, &center, w);
+            let Ok(sol) = Dp::new(driver, c.grid, u, cost, &b.0, &b.1, res.speed_step_mps).solve(lambda) else { break };
+            if !touches(&hi_k, &b, &sol.run.v) {
                 return Ok(sol);
             }
             center = sol.run.v;
@@ -1112,7 +1090,6 @@ fn slow_down(driver: &Driver, c: &Case, cost: StepCost, res: &Resolution, target
     Ok(best)
 }
 
-/// Fits one `lambda` for all sections to their total time.
 /// Fits one `lambda` for all sections to their total time; `mix`: drives on either side of the
 /// target mixed to it ([`mix_to_time`]) once they are `MIX_SPAN_S` apart, else none.
 #[allow(clippy::too_many_arguments)] // the sections, their time, the search's tolerances and start
@@ -1140,7 +1117,9 @@ fn fit_all<'a>(dps: &mut [Dp<'a>], cases: &[Case], total: f64, tol: f64, mix: bo
 const MIX_SPAN_S: f64 = 2.0;
 /// A mix is taken when its energy is within this fraction of the least any drive can need at the
 /// target time (as the two sides' time prices bound it): 0.1 %, the accuracy asked of the planner
-/// against an independent optimum. Most mixes come within 0.01 %.
+/// against an independent optimum. Wheel-objective mixes seen while building it came within
+/// 0.01 % of the bound or below it (one near-zero-energy descent: +0.07 %); at the pantograph,
+/// where the chain's efficiency is not convex in the force, 0.02-0.6 % (and often refused).
 const MIX_SLACK: f64 = 1e-3;
 
 /// The sections' drives mixed between the late and the early side of a fit ([`blend`], one
@@ -1158,7 +1137,13 @@ fn mix_to_time(driver: &Driver, cases: &[Case], cost: StepCost, fit: &Fit<Vec<So
             .zip(a.iter().zip(b))
             .map(|(c, (sa, sb))| {
                 let m = |k: usize| ((1.0 - theta) * sa.run.v[k] * sa.run.v[k] + theta * sb.run.v[k] * sb.run.v[k]).sqrt();
-                (0..c.grid.steps()).map(|k| 2.0 * (c.grid.s[k + 1] - c.grid.s[k]) / (m(k) + m(k + 1))).sum::<f64>()
+                let (mut t, mut m0) = (0.0, m(0));
+                for k in 0..c.grid.steps() {
+                    let m1 = m(k + 1);
+                    t += 2.0 * (c.grid.s[k + 1] - c.grid.s[k]) / (m0 + m1);
+                    m0 = m1;
+                }
+                t
             })
             .sum()
     };
