@@ -381,3 +381,55 @@ mod random_tracks {
         }
     }
 }
+
+/// The pantograph objective's energy of a plan (above the standstill draw, as the planner counts
+/// it), J: each step's wheel force through the chain table, under the catenary.
+fn pantograph_energy(veh: &Vehicle, map: &railwatt_core::planner::optimal::PantographMap, p: &railwatt_core::planner::Plan) -> f64 {
+    p.steps
+        .iter()
+        .map(|st| {
+            let a = (st.v1 * st.v1 - st.v0 * st.v0) / (2.0 * st.ds);
+            let vm = 0.5 * (st.v0 + st.v1);
+            let f: f64 = veh.step_forces(a, vm, st.tunnel, st.gradient_permille, st.radius).iter().sum();
+            (map.power(vm, f) - map.standstill_w()) * st.dt
+        })
+        .sum()
+}
+
+#[test]
+fn the_pantograph_objective_matches_the_reference_on_its_grid_and_the_halved_one() {
+    use railwatt_core::planner::optimal::{Objective, PantographMap, StepCost};
+    let t = train("regional_emu_15kv");
+    let g = common::topology(t.topology.as_deref().unwrap());
+    let bare = railwatt_core::spec::SimulationOptions { storage: railwatt_core::spec::StorageChoice::None, ..Default::default() };
+    let map = PantographMap::new(&railwatt_core::Model::compile(&t, &g, &bare).unwrap(), false).unwrap();
+    let veh = Vehicle::from_spec(&t.vehicle);
+    let cost = StepCost::Pantograph(&map);
+    for (what, rows, margin) in [
+        ("flat 3 km", vec![("A", 0.0, 140.0, 0.0), ("B", 3.0, 140.0, 0.0)], 0.25),
+        ("+10 / 0 / -15 per mille", vec![("A", 0.0, 120.0, 0.0), ("", 1.0, 120.0, 10.0), ("", 2.0, 120.0, 10.0), ("B", 3.0, 120.0, -5.0)], 0.2),
+    ] {
+        let all_out = plan(&veh, &single_stop(&rows, 1e5), &PlanOptions { mode: Mode::AllOut, ..Default::default() }).unwrap().sections[0].achieved_s;
+        let k = single_stop(&rows, (all_out * (1.0 + margin)).round());
+        let (tr, er) = reference_dp::reference_with(&veh, &k, 0.05, 24, 5.0, |g, kk, v0, v1, ds, dt| cost.energy(&veh, g, kk, v0, v1, ds, dt).0);
+        // the planner's grid and the grid halved in space and speed
+        for (step, dv) in [(5.0, 0.05), (2.5, 0.025)] {
+            let opts = PlanOptions { mode: Mode::EnergyOptimal, objective: Objective::Pantograph, max_step_m: step, speed_step_mps: dv, ..Default::default() };
+            let p = railwatt_core::planner::plan_with(&veh, &k, &opts, Some(&map), None).unwrap();
+            let s = &p.sections[0];
+            // at the reference's time, with the planner's price (that of the energy above the
+            // standstill draw)
+            let lambda = s.time_price_kw.unwrap() * 1e3 + map.standstill_w();
+            let e = pantograph_energy(&veh, &map, &p) + lambda * (s.achieved_s - tr);
+            println!(
+                "{what}, steps {step} m, {dv} m/s: planner {:.4} kWh at {tr:.2} s ({:.2} s planned), reference {:.4} kWh: {:+.3} %",
+                e / 3.6e6,
+                s.achieved_s,
+                er / 3.6e6,
+                100.0 * (e / er - 1.0)
+            );
+            assert!((s.achieved_s - s.scheduled_s).abs() <= 0.05 + 1e-9, "{what}: {} s for {} s", s.achieved_s, s.scheduled_s);
+            assert!((e / er - 1.0).abs() <= 0.003, "{what}, steps {step} m: planner {e} J, reference {er} J");
+        }
+    }
+}

@@ -39,7 +39,9 @@
 //! where it binds, the full range last).
 //!
 //! Objectives: traction energy at the wheel (regeneration not credited, as other tools count it),
-//! or net energy at the pantograph through the train's chain ([`PantographMap`]).
+//! or net energy at the pantograph through the train's chain ([`PantographMap`]). The chain's
+//! losses are not linear in the force, so there a step may also end at a few partial-traction
+//! levels between coasting and full traction ([`PARTIAL_LEVELS`]).
 
 use super::line::{Line, SectionGrid};
 use super::section::{Drive, Driver, SectionRun};
@@ -221,6 +223,15 @@ fn same_step(g: &SectionGrid, a: usize, b: usize) -> bool {
         && g.electrified[a] == g.electrified[b]
         && g.neutral[a] == g.neutral[b]
 }
+
+/// The pantograph objective's partial-traction levels: besides the speed states, a step may end at
+/// `i / PARTIAL_LEVELS` (`0 < i < PARTIAL_LEVELS`) of the way from coasting to full traction in
+/// squared speed (so, nearly, at that fraction of the effort curve). The chain's losses are not
+/// linear in the force, so a force the speed states cannot give is not as good as alternating
+/// between two they can; and the finer the steps, the fewer forces the states give (a step of
+/// `ds` metres from `v` to the next state needs `v dv / ds` of acceleration): without these levels
+/// the energy rose as the grid was refined.
+const PARTIAL_LEVELS: usize = 4;
 
 /// The least speed that counts as moving where a standstill would be a dead end, m/s.
 const STALL_MPS: f64 = 1e-6;
@@ -456,7 +467,8 @@ impl<'a> Dp<'a> {
 
     /// The end speeds step `k` can reach from `v0` (`r`: its [`Reach`]), handed to `emit` with the
     /// global index of the state where the speed is one: full traction, the service brake,
-    /// coasting, holding the speed, and every state of the next point in between.
+    /// coasting, holding the speed, and every state of the next point in between; for the pantograph
+    /// objective also the partial-traction levels ([`PARTIAL_LEVELS`]).
     fn transitions(&self, k: usize, v0: f64, r: Reach, mut emit: impl FnMut(f64, Option<usize>)) {
         let g = self.grid;
         let n = g.steps();
@@ -487,6 +499,15 @@ impl<'a> Dp<'a> {
             for x in [coast, v0] {
                 if x > lo && x < hi {
                     emit(x, None);
+                }
+            }
+            if matches!(self.cost, StepCost::Pantograph(_)) && coast < highest {
+                for i in 1..PARTIAL_LEVELS {
+                    let f = i as f64 / PARTIAL_LEVELS as f64;
+                    let x = (coast * coast + f * (highest * highest - coast * coast)).sqrt();
+                    if x > lo && x < hi {
+                        emit(x, None);
+                    }
                 }
             }
             let i0 = next.partition_point(|&x| x <= lo);

@@ -1,6 +1,7 @@
 //! The tests' reference for the energy-optimal planner: a plain dynamic programme, written apart
 //! from the planner's own (shared by the tests and the family benchmark).
 
+use railwatt_core::planner::line::SectionGrid;
 use railwatt_core::vehicle::Vehicle;
 
 /// The reference: a plain dynamic programme over a uniform speed grid of `h` m/s (every grid speed
@@ -12,7 +13,25 @@ use railwatt_core::vehicle::Vehicle;
 /// planner's step rules (full traction, coasting, service brake) and the forces of a step.
 /// Returns (time s, wheel traction energy J) at the scheduled time.
 pub fn reference(veh: &Vehicle, k: &railwatt_core::spec::track::TrackSpec, h: f64, m: usize, step_m: f64) -> (f64, f64) {
-    use railwatt_core::planner::line::{Line, SectionGrid};
+    let wheel = |g: &SectionGrid, kk: usize, v0: f64, v1: f64, ds: f64, dt: f64| -> f64 {
+        let a = (v1 - v0) / dt;
+        let f: f64 = veh.step_forces(a, 0.5 * (v0 + v1), g.tunnel[kk], g.gradient_permille[kk], g.radius[kk]).iter().sum();
+        f.max(0.0) * ds
+    };
+    reference_with(veh, k, h, m, step_m, wheel)
+}
+
+/// As [`reference`], with the energy of step `kk` of the grid from `v0` to `v1` over `ds` metres in
+/// `dt` seconds given by `energy` (for another objective). Returns (time s, energy J).
+pub fn reference_with(
+    veh: &Vehicle,
+    k: &railwatt_core::spec::track::TrackSpec,
+    h: f64,
+    m: usize,
+    step_m: f64,
+    energy: impl Fn(&SectionGrid, usize, f64, f64, f64, f64) -> f64,
+) -> (f64, f64) {
+    use railwatt_core::planner::line::Line;
     use railwatt_core::planner::section::{DriveParams, Driver, SectionRun};
     let line = Line::new(k);
     let (ia, sa) = line.stations[0];
@@ -54,9 +73,7 @@ pub fn reference(veh: &Vehicle, k: &railwatt_core::spec::track::TrackSpec, h: f6
     let step = |kk: usize, v0: f64, v1: f64| -> (f64, f64) {
         let ds = g.s[kk + 1] - g.s[kk];
         let dt = 2.0 * ds / (v0 + v1);
-        let a = (v1 - v0) / dt;
-        let f: f64 = veh.step_forces(a, 0.5 * (v0 + v1), g.tunnel[kk], g.gradient_permille[kk], g.radius[kk]).iter().sum();
-        (f.max(0.0) * ds, dt)
+        (energy(&g, kk, v0, v1, ds, dt), dt)
     };
     let controls = |kk: usize, v0: f64| -> Vec<f64> {
         let ds = g.s[kk + 1] - g.s[kk];
