@@ -910,6 +910,9 @@ fn plan_group(driver: &Driver, line: &Line, cases: &[Case], total: f64, cost: St
     let cos: Vec<Coarse> = cases.par_iter().map(|c| Coarse::new(driver, line, c, res)).collect();
     let mut cdps: Vec<Dp> = cos.par_iter().map(|co| co.dp(driver, cost, res)).collect();
     let coarse = fit_all(&mut cdps, cases, total, tol.max(1.0), false, start, 4.0, 12).map(Fit::closest);
+    // whether the coarse level kept its time: only then does its price say where the fine one
+    // should be
+    let coarse_kept = coarse.as_ref().is_ok_and(|c| c.as_ref().is_some_and(|c| c.0.abs() <= tol.max(1.0)));
     let (mut centers, mut lambda, mut w): (Vec<Vec<f64>>, f64, f64) = match coarse {
         Ok(Some((_, lam, cs))) => (cases.iter().zip(&cos).zip(&cs).map(|((c, co), s)| co.on_fine_grid(c, &s.run.v)).collect(), lam, res.band_mps),
         _ => (cases.iter().map(|c| c.all_out.v.clone()).collect(), start, f64::INFINITY),
@@ -940,10 +943,10 @@ fn plan_group(driver: &Driver, line: &Line, cases: &[Case], total: f64, cost: St
                 let touching = cases.iter().zip(&bands).zip(&sols).any(|((c, b), s)| touches(&c.all_out.v, b, &s.run.v));
                 let done = round == BAND_ROUNDS || w.is_infinite() || !touching;
                 lambda = lam;
-                // a time price far from the coarse level's: the band held the fine level in
-                // another basin (near-equivalent drives on long sections with large margins);
-                // the full range settles it
-                let misled = fitted && (lambda / lambda_coarse).ln().abs() > 1.5f64.ln();
+                // a time price far from the coarse level's (where that kept its time): the band
+                // held the fine level in another basin (near-equivalent drives on long sections
+                // with large margins); the full range settles it
+                let misled = fitted && coarse_kept && (lambda / lambda_coarse).ln().abs() > 1.5f64.ln();
                 centers = sols.iter().map(|s| s.run.v.clone()).collect();
                 // the drive to the time: the optimum itself, or the two nearest mixed
                 let sols = mixed.unwrap_or(sols);
