@@ -34,8 +34,9 @@
 //! drive of that time can need by the two drives' time prices (a drive optimal at price `lambda`
 //! with time `t` and energy `E` shows that none of time `T` needs less than `E + lambda (t - T)`).
 //! A drive that comes early at every price (free braking on steep descents) is recognised by its
-//! time, unchanged over three steps of the price, and held under a speed cap instead; failing
-//! that, a speed-capped DP, searched in a band around the early drive under the cap (re-centred
+//! time, unchanged over three steps of the price, solved once more at the least price (where it
+//! is the least energy of all, the bound of every slower drive), and held under a speed cap
+//! instead, braking alone where it had no traction; failing that, a speed-capped DP, searched in a band around the early drive under the cap (re-centred
 //! where it binds, the full range last).
 //!
 //! Objectives: traction energy at the wheel (regeneration not credited, as other tools count it),
@@ -357,15 +358,16 @@ fn trace(veh: &Vehicle, g: &SectionGrid, cost: StepCost, v: Vec<f64>, lambda: f6
 
 /// The drive that goes for the speed `want(k)` at every grid point `k` after its first points
 /// `start` (taken as they are, from the standstill at the start): each step kept within what the
-/// train can reach from the speed it has, and stopped at the end. `None` where it stalls or
-/// cannot stop.
-fn follow(driver: &Driver, g: &SectionGrid, u: &[f64], start: &[f64], want: impl Fn(usize) -> f64) -> Option<Vec<f64>> {
+/// train can reach from the speed it has (with traction only where `pull(k)`, else coasting at
+/// most), and stopped at the end. `None` where it stalls or cannot stop.
+fn follow(driver: &Driver, g: &SectionGrid, u: &[f64], start: &[f64], want: impl Fn(usize) -> f64, pull: impl Fn(usize) -> bool) -> Option<Vec<f64>> {
     let n = g.steps();
     let mut v = Vec::with_capacity(n + 1);
     v.extend_from_slice(start);
     for k in v.len() - 1..n - 1 {
         let r = reach(driver, g, u, k, v[k]);
-        let v1 = want(k + 1).min(r.highest).max(r.lowest);
+        let highest = if pull(k) { r.highest } else { r.highest.min(r.coast) };
+        let v1 = want(k + 1).min(highest).max(r.lowest);
         if v1 <= 0.0 {
             return None;
         }
@@ -383,7 +385,7 @@ fn follow(driver: &Driver, g: &SectionGrid, u: &[f64], start: &[f64], want: impl
 /// a mix of two feasible steps can exceed the effort curve a little where it is convex in the
 /// squared speed).
 fn blend(driver: &Driver, g: &SectionGrid, u: &[f64], a: &[f64], b: &[f64], theta: f64) -> Option<Vec<f64>> {
-    follow(driver, g, u, &[0.0], |k| ((1.0 - theta) * a[k] * a[k] + theta * b[k] * b[k]).sqrt())
+    follow(driver, g, u, &[0.0], |k| ((1.0 - theta) * a[k] * a[k] + theta * b[k] * b[k]).sqrt(), |_| true)
 }
 
 /// Running time of the speeds `v` at the grid points, s.
@@ -667,13 +669,17 @@ struct Fit<S> {
     early: Option<(f64, f64, S)>,
     /// The two sides' results mixed to the target, where that mix is as good as the optimum.
     mixed: Option<S>,
+    /// An early evaluation as close as the kept one replaces it where its price is lower (it
+    /// bounds the energy of slower drives more tightly: see [`mix_to_time`]).
+    tighten: bool,
 }
 
 impl<S> Fit<S> {
     /// Keeps an evaluation where it is the closest on its side; whether it is.
     fn keep(&mut self, err: f64, lambda: f64, s: S) -> bool {
+        let tighten = self.tighten && err <= 0.0;
         let side = if err > 0.0 { &mut self.late } else { &mut self.early };
-        let closer = side.as_ref().is_none_or(|x| err.abs() < x.0.abs());
+        let closer = side.as_ref().is_none_or(|x| err.abs() < x.0.abs() || (tighten && err.abs() <= x.0.abs() + 1e-9 && lambda < x.1));
         if closer {
             *side = Some((err, lambda, s));
         }
@@ -712,7 +718,7 @@ fn fit_lambda<S>(
 ) -> Result<Fit<S>> {
     let (lambda_min, lambda_max) = (1e-3, 1e13);
     let (x_min, x_max) = (f64::ln(lambda_min), f64::ln(lambda_max));
-    let mut fit = Fit { late: None, early: None, mixed: None };
+    let mut fit = Fit { late: None, early: None, mixed: None, tighten: false };
     // the time error at `x`, or 0 (a hit) once the search may end
     let mut try_x = |x: f64, fit: &mut Fit<S>| -> Result<f64> {
         let (t, s) = eval(x.exp())?;
@@ -747,6 +753,12 @@ fn fit_lambda<S>(
             }
             same = if (g - ga).abs() <= 1e-9 * (1.0 + g.abs()) { same + 1 } else { 0 };
             if same >= 3 {
+                // early at every price: the same drive at the least price is the least energy
+                // of all, which bounds every slower drive's
+                if step < 0.0 {
+                    fit.tighten = true;
+                    try_x(x_min, &mut fit)?;
+                }
                 break 'search;
             }
             if (g > 0.0) == (g0 > 0.0) {
@@ -986,25 +998,33 @@ fn plan_group(driver: &Driver, line: &Line, cases: &[Case], total: f64, cost: St
     Ok(sols)
 }
 
-/// The drive `v` held under the speed `cap` from grid point `from` on, within reach ([`follow`]).
-fn clip(driver: &Driver, g: &SectionGrid, u: &[f64], v: &[f64], cap: f64, from: usize) -> Option<Vec<f64>> {
-    follow(driver, g, u, &v[..=from.min(g.steps() - 1)], |k| v[k].min(cap))
+/// The drive `v` held under the speed `cap` from grid point `from` on, within reach and with
+/// traction only where `pull(k)` ([`follow`]).
+fn clip(driver: &Driver, g: &SectionGrid, u: &[f64], v: &[f64], cap: f64, from: usize, pull: impl Fn(usize) -> bool) -> Option<Vec<f64>> {
+    follow(driver, g, u, &v[..=from.min(g.steps() - 1)], |k| v[k].min(cap), pull)
 }
 
 /// The early drive `early` held under the speed cap that brings it to `target` within `tol`
 /// (bisection), where that is as good as the optimum: within [`MIX_SLACK`] of the least energy
-/// that the early drive's time price allows at the target (see [`mix_to_time`]). The cap holds
-/// over the whole section, or else only after the drive's last traction (where braking earlier
+/// that the early drive's time price allows at the target (see [`mix_to_time`]). Tried in turn:
+/// the cap over the whole section with traction only on the steps where the early drive has it
+/// (a descent rolled down without traction, held under the cap by braking alone, keeps what it
+/// needs for the humps on the way by the cap's own rule: too low a cap stalls on them); the cap
+/// over the whole section; and the cap only after the drive's last traction (where braking earlier
 /// costs nothing at the wheel: the momentum kept would be braked away before the stop anyway).
 fn capped_early(driver: &Driver, c: &Case, cost: StepCost, early: &Solution, target: f64, tol: f64) -> Option<Solution> {
     let (g, u) = (c.grid, &c.all_out.v);
     let v = &early.run.v;
-    let last_traction = early.run.drive.iter().rposition(|d| matches!(d, Drive::Accelerate | Drive::Cruise)).map_or(0, |k| k + 1);
-    let starts = if last_traction > 0 { vec![0, last_traction] } else { vec![0] };
-    starts.into_iter().find_map(|from| {
+    let pulls = |k: usize| matches!(early.run.drive[k], Drive::Accelerate | Drive::Cruise);
+    let last_traction = (0..g.steps()).rposition(pulls).map_or(0, |k| k + 1);
+    let mut starts = vec![(0, true), (0, false)];
+    if last_traction > 0 {
+        starts.push((last_traction, false));
+    }
+    starts.into_iter().find_map(|(from, own)| {
         let top = v[from..].iter().copied().fold(0.0, f64::max);
         // time error under a cap; a cap too low to get through counts as late
-        let err = |cap: f64| clip(driver, g, u, v, cap, from).map(|w| (running_time(g, &w) - target, w));
+        let err = |cap: f64| clip(driver, g, u, v, cap, from, |k| !own || pulls(k)).map(|w| (running_time(g, &w) - target, w));
         let (mut lo, mut hi) = (0.0, top);
         let mut found = None;
         for _ in 0..60 {
@@ -1023,7 +1043,7 @@ fn capped_early(driver: &Driver, c: &Case, cost: StepCost, early: &Solution, tar
         }
         let sol = trace(driver.veh, g, cost, found?, early.lambda_w);
         let bound = early.energy_j + early.lambda_w * (early.run.time_s - sol.run.time_s);
-        (sol.energy_j <= bound + MIX_SLACK * early.energy_j.abs()).then_some(sol)
+        as_good(sol.energy_j, bound, early.energy_j).then_some(sol)
     })
 }
 
@@ -1074,7 +1094,7 @@ fn slow_down(driver: &Driver, c: &Case, cost: StepCost, res: &Resolution, target
     let w = 2.0 * res.band_mps;
     let capped_dp = |cap: f64| -> Result<Solution> {
         let hi_k = capped(cap);
-        let mut center = clip(driver, c.grid, u, &early, cap, 0).unwrap_or_else(|| early.iter().zip(&hi_k).map(|(v, h)| v.min(*h)).collect());
+        let mut center = clip(driver, c.grid, u, &early, cap, 0, |_| true).unwrap_or_else(|| early.iter().zip(&hi_k).map(|(v, h)| v.min(*h)).collect());
         // re-centred where the band held the drive (an edge that is not the cap or the physics)
         for _ in 0..BAND_ROUNDS {
             let b = band(&hi_k, &center, w);
@@ -1146,6 +1166,13 @@ const MIX_SPAN_S: f64 = 2.0;
 /// where the chain's efficiency is not convex in the force, 0.02-0.6 % (and often refused).
 const MIX_SLACK: f64 = 1e-3;
 
+/// Whether energy `e` is as good as the optimum whose lower bound is `bound`, J: within
+/// [`MIX_SLACK`] of the energy `scale` of the drives that gave the bound, and a joule more (the
+/// rounding of the sums where the energy is nil: a descent rolled down without traction).
+fn as_good(e: f64, bound: f64, scale: f64) -> bool {
+    e <= bound + MIX_SLACK * scale.abs() + 1.0
+}
+
 /// The sections' drives mixed between the late and the early side of a fit ([`blend`], one
 /// `theta` for all) to the total time `target` within `tol`, where the mix is as good as the
 /// optimum: no more than [`MIX_SLACK`] above the lower bound that the sides' time prices give at
@@ -1200,5 +1227,5 @@ fn mix_to_time(driver: &Driver, cases: &[Case], cost: StepCost, fit: &Fit<Vec<So
     let total = |s: &[Solution]| -> (f64, f64) { (s.iter().map(|x| x.run.time_s).sum(), s.iter().map(|x| x.energy_j).sum()) };
     let ((ta, ea), (tb, eb), (t, e)) = (total(a), total(b), total(&sols));
     let bound = (ea + la * (ta - t)).max(eb + lb * (tb - t));
-    (e <= bound + MIX_SLACK * ea.abs().max(eb.abs())).then_some(sols)
+    as_good(e, bound, ea.abs().max(eb.abs())).then_some(sols)
 }
