@@ -117,7 +117,8 @@ fn against_reference(tn: &str, k: &railwatt_core::spec::track::TrackSpec, what: 
     );
     assert!((s.achieved_s - s.scheduled_s).abs() <= 0.05 + 1e-9, "{what}: planner time {} for {}", s.achieved_s, s.scheduled_s);
     assert!((tr - s.scheduled_s).abs() <= 0.3, "{what}: reference time {tr} for {}", s.scheduled_s);
-    assert!((ep / er - 1.0).abs() <= 0.003, "{what}: planner {ep} J, reference {er} J");
+    // the accuracy asked of the planner: 0.1 % (measured: -0.012 % to +0.000 %)
+    assert!((ep / er - 1.0).abs() <= 1e-3, "{what}: planner {ep} J, reference {er} J");
 }
 
 #[test]
@@ -272,11 +273,9 @@ fn the_pantograph_objective_credits_the_chain() {
         };
         let (pp, sp) = run(&k, r#"{"mode": "energy-optimal", "objective": "pantograph"}"#);
         assert_eq!(pp.summary().objective.as_deref(), Some("pantograph"));
-        // within a second: at the pantograph the two drives either side of a jump do not always
-        // mix within 0.1 % of the optimum, and the closer of them is kept (the wheel objective
-        // keeps the tolerance, tested above)
+        // the time within the tolerance, as at the wheel
         for s in &pp.sections {
-            assert!((s.achieved_s - s.scheduled_s).abs() <= 1.0, "{tn} on {kn}: {} s for {} s", s.achieved_s, s.scheduled_s);
+            assert!((s.achieved_s - s.scheduled_s).abs() <= 0.05 + 1e-9, "{tn} on {kn}: {} s for {} s", s.achieved_s, s.scheduled_s);
         }
         // the wheel objective and the heuristics at the same running times; the pantograph plan
         // moved to them with its time price
