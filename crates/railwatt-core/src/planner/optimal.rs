@@ -667,8 +667,9 @@ impl<'a> Dp<'a> {
 struct Fit<S> {
     late: Option<(f64, f64, S)>,
     early: Option<(f64, f64, S)>,
-    /// The two sides' results mixed to the target, where that mix is as good as the optimum.
-    mixed: Option<S>,
+    /// The two sides' results mixed to the target, where that mix is as good as the optimum, and
+    /// whether it is tight ([`MIX_TIGHT`]).
+    mixed: Option<(bool, S)>,
     /// An early evaluation as close as the kept one replaces it where its price is lower (it
     /// bounds the energy of slower drives more tightly: see [`mix_to_time`]).
     tighten: bool,
@@ -703,8 +704,8 @@ impl<S> Fit<S> {
 /// Fits `lambda` so that `time(lambda)` (falling as `lambda` grows) meets `target` within `tol`:
 /// bracketing from `start` by factors of `grow`, then regula falsi ([`crate::numeric::illinois`])
 /// in `ln lambda`. Each time the closest evaluations on either side come within `span` seconds
-/// of each other, `mix` is asked for their mix at the target; the search ends with one, and at a
-/// jump of the time (1e-4 of `ln lambda`).
+/// of each other, `mix` is asked for their mix at the target (and whether it is tight); the search
+/// ends with a tight one, and at a jump of the time (1e-4 of `ln lambda`).
 #[allow(clippy::too_many_arguments)] // a search's target, tolerances, start and two callbacks
 fn fit_lambda<S>(
     target: f64,
@@ -714,7 +715,7 @@ fn fit_lambda<S>(
     grow: f64,
     max_iter: usize,
     mut eval: impl FnMut(f64) -> Result<(f64, S)>,
-    mut mix: impl FnMut(&Fit<S>) -> Option<S>,
+    mut mix: impl FnMut(&Fit<S>) -> Option<(bool, S)>,
 ) -> Result<Fit<S>> {
     let (lambda_min, lambda_max) = (1e-3, 1e13);
     let (x_min, x_max) = (f64::ln(lambda_min), f64::ln(lambda_max));
@@ -725,9 +726,11 @@ fn fit_lambda<S>(
         let g = t - target;
         let closer = fit.keep(g, x.exp(), s);
         if closer && g.abs() > tol && fit.bracket().is_some_and(|(l, e)| l - e <= span) {
-            fit.mixed = mix(fit);
+            if let Some(m) = mix(fit) {
+                fit.mixed = Some(m);
+            }
         }
-        Ok(if g.abs() <= tol || fit.mixed.is_some() { 0.0 } else { g })
+        Ok(if g.abs() <= tol || fit.mixed.as_ref().is_some_and(|m| m.0) { 0.0 } else { g })
     };
     let x0 = start.clamp(lambda_min, lambda_max).ln();
     let g0 = try_x(x0, &mut fit)?;
@@ -770,8 +773,10 @@ fn fit_lambda<S>(
         }
         crate::numeric::illinois(xa, ga, xb, gb, 0.0, 1e-4, max_iter, |x| try_x(x, &mut fit))?;
         // a jump of the time: the two sides' drives, however far apart, are all there is to mix
-        if fit.mixed.is_none() && span >= 0.0 && fit.bracket().is_some_and(|(l, e)| l.min(-e) > tol) {
-            fit.mixed = mix(&fit);
+        if !fit.mixed.as_ref().is_some_and(|m| m.0) && span >= 0.0 && fit.bracket().is_some_and(|(l, e)| l.min(-e) > tol) {
+            if let Some(m) = mix(&fit) {
+                fit.mixed = Some(m);
+            }
         }
     }
     Ok(fit)
@@ -864,13 +869,16 @@ fn widen(w: f64, res: &Resolution) -> f64 {
 }
 
 /// How good a solution is for its time target, lower is better: one within the tolerance `tol`
-/// (or at least a second) of the target beats one that is not; among those, the energy moved to
-/// the target time with the time price (`dE = -lambda dT`); among the others, the time error.
-fn score(dt: f64, energy_j: f64, lambda: f64, tol: f64) -> (bool, f64) {
-    if dt.abs() <= tol.max(1.0) {
-        (false, energy_j + lambda * dt)
+/// of the target beats one within a second, which beats one that is not; among the first two, the
+/// energy moved to the target time with the time price (`dE = -lambda dT`); among the others, the
+/// time error.
+fn score(dt: f64, energy_j: f64, lambda: f64, tol: f64) -> (u8, f64) {
+    if dt.abs() <= tol {
+        (0, energy_j + lambda * dt)
+    } else if dt.abs() <= tol.max(1.0) {
+        (1, energy_j + lambda * dt)
     } else {
-        (true, dt.abs())
+        (2, dt.abs())
     }
 }
 
@@ -931,7 +939,7 @@ fn plan_group(driver: &Driver, line: &Line, cases: &[Case], total: f64, cost: St
     };
     let lambda_coarse = lambda;
     let mut round = 0;
-    let mut best: Option<((bool, f64), Vec<Solution>)> = None;
+    let mut best: Option<((u8, f64), Vec<Solution>)> = None;
     // the closest early drive of the fits (one section: what a slower drive may start from)
     let mut early: Option<(f64, Solution)> = None;
     loop {
@@ -960,8 +968,13 @@ fn plan_group(driver: &Driver, line: &Line, cases: &[Case], total: f64, cost: St
                 // with large margins); the full range settles it
                 let misled = fitted && coarse_kept && (lambda / lambda_coarse).ln().abs() > 1.5f64.ln();
                 centers = sols.iter().map(|s| s.run.v.clone()).collect();
-                // the drive to the time: the optimum itself, or the two nearest mixed
-                let sols = mixed.unwrap_or(sols);
+                // the drive to the time: the optimum itself where it keeps the time, else the two
+                // nearest mixed
+                let kept = (sols.iter().map(|s| s.run.time_s).sum::<f64>() - total).abs() <= tol;
+                let sols = match mixed {
+                    Some((_, m)) if !kept => m,
+                    _ => sols,
+                };
                 let t: f64 = sols.iter().map(|s| s.run.time_s).sum();
                 let e: f64 = sols.iter().map(|s| s.energy_j).sum();
                 let sc = score(t - total, e, lambda, tol);
@@ -1165,12 +1178,20 @@ const MIX_SPAN_S: f64 = 2.0;
 /// 0.01 % of the bound or below it (one near-zero-energy descent: +0.07 %); at the pantograph,
 /// where the chain's efficiency is not convex in the force, 0.02-0.6 % (and often refused).
 const MIX_SLACK: f64 = 1e-3;
+/// A mix within this fraction of the bound ends the search at once; a looser one (up to
+/// [`MIX_SLACK`]) is kept while the search goes on for a drive that keeps the time by itself.
+const MIX_TIGHT: f64 = 1e-4;
 
-/// Whether energy `e` is as good as the optimum whose lower bound is `bound`, J: within
-/// [`MIX_SLACK`] of the energy `scale` of the drives that gave the bound, and a joule more (the
-/// rounding of the sums where the energy is nil: a descent rolled down without traction).
+/// Whether energy `e` is within `slack` of the optimum whose lower bound is `bound`, J: within that
+/// fraction of the energy `scale` of the drives that gave the bound, and a joule more (the rounding
+/// of the sums where the energy is nil: a descent rolled down without traction).
+fn within(e: f64, bound: f64, scale: f64, slack: f64) -> bool {
+    e <= bound + slack * scale.abs() + 1.0
+}
+
+/// Whether energy `e` is as good as the optimum whose lower bound is `bound` ([`MIX_SLACK`]).
 fn as_good(e: f64, bound: f64, scale: f64) -> bool {
-    e <= bound + MIX_SLACK * scale.abs() + 1.0
+    within(e, bound, scale, MIX_SLACK)
 }
 
 /// The sections' drives mixed between the late and the early side of a fit ([`blend`], one
@@ -1178,7 +1199,7 @@ fn as_good(e: f64, bound: f64, scale: f64) -> bool {
 /// optimum: no more than [`MIX_SLACK`] above the lower bound that the sides' time prices give at
 /// the target (a drive optimal at price `lambda` with time `t` and energy `E` shows that no drive
 /// of time `T` needs less than `E + lambda (t - T)`).
-fn mix_to_time(driver: &Driver, cases: &[Case], cost: StepCost, fit: &Fit<Vec<Solution>>, target: f64, tol: f64) -> Option<Vec<Solution>> {
+fn mix_to_time(driver: &Driver, cases: &[Case], cost: StepCost, fit: &Fit<Vec<Solution>>, target: f64, tol: f64) -> Option<(bool, Vec<Solution>)> {
     let (_, la, a) = fit.late.as_ref()?;
     let (_, lb, b) = fit.early.as_ref()?;
     // the time of the plain mix (squared speeds mixed, not yet kept within reach)
@@ -1227,5 +1248,6 @@ fn mix_to_time(driver: &Driver, cases: &[Case], cost: StepCost, fit: &Fit<Vec<So
     let total = |s: &[Solution]| -> (f64, f64) { (s.iter().map(|x| x.run.time_s).sum(), s.iter().map(|x| x.energy_j).sum()) };
     let ((ta, ea), (tb, eb), (t, e)) = (total(a), total(b), total(&sols));
     let bound = (ea + la * (ta - t)).max(eb + lb * (tb - t));
-    as_good(e, bound, ea.abs().max(eb.abs())).then_some(sols)
+    let scale = ea.abs().max(eb.abs());
+    as_good(e, bound, scale).then(|| (within(e, bound, scale, MIX_TIGHT), sols))
 }
