@@ -529,7 +529,9 @@ impl<'a> Dp<'a> {
         let veh = self.driver.veh;
         let total = self.speed.len();
         self.t_first = Vec::with_capacity(total + 1);
-        let guess = 6 * total;
+        // about 9 transitions a state at 5 m and 0.05 m/s (more at low speeds and with the
+        // pantograph's levels): room for that, so that the vectors rarely grow and copy
+        let guess = 10 * total;
         let mut t_e = Vec::with_capacity(guess);
         let mut t_dt = Vec::with_capacity(guess);
         let mut t_j = Vec::with_capacity(guess);
