@@ -414,16 +414,14 @@ fn the_pantograph_objective_matches_the_reference_on_its_grid_and_the_halved_one
         // the planner's grid and the grid halved in space and speed
         for (step, dv) in [(5.0, 0.05), (2.5, 0.025)] {
             let opts = PlanOptions { mode: Mode::EnergyOptimal, objective: Objective::Pantograph, max_step_m: step, speed_step_mps: dv, ..Default::default() };
-            let t0 = std::time::Instant::now();
             let p = railwatt_core::planner::plan_with(&veh, &k, &opts, Some(&map), None).unwrap();
-            let ms = t0.elapsed().as_secs_f64() * 1e3;
             let s = &p.sections[0];
             // at the reference's time, with the planner's price (that of the energy above the
             // standstill draw)
             let lambda = s.time_price_kw.unwrap() * 1e3 + map.standstill_w();
             let e = pantograph_energy(&veh, &map, &p) + lambda * (s.achieved_s - tr);
             println!(
-                "{what}, steps {step} m, {dv} m/s: planner {:.4} kWh at {tr:.2} s ({:.2} s planned, {ms:.0} ms), reference {:.4} kWh: {:+.3} %",
+                "{what}, steps {step} m, {dv} m/s: planner {:.4} kWh at {tr:.2} s ({:.2} s planned), reference {:.4} kWh: {:+.3} %",
                 e / 3.6e6,
                 s.achieved_s,
                 er / 3.6e6,

@@ -673,15 +673,14 @@ struct Fit<S> {
     /// The two sides' results mixed to the target, where that mix is as good as the optimum, and
     /// whether it is tight ([`MIX_TIGHT`]).
     mixed: Option<(bool, S)>,
-    /// An early evaluation as close as the kept one replaces it where its price is lower (it
-    /// bounds the energy of slower drives more tightly: see [`mix_to_time`]).
-    tighten: bool,
 }
 
 impl<S> Fit<S> {
-    /// Keeps an evaluation where it is the closest on its side; whether it is.
-    fn keep(&mut self, err: f64, lambda: f64, s: S) -> bool {
-        let tighten = self.tighten && err <= 0.0;
+    /// Keeps an evaluation where it is the closest on its side, or, with `tighten`, an early one
+    /// as close at a lower price (which bounds the energy of slower drives more tightly: see
+    /// [`mix_to_time`]); whether it is kept.
+    fn keep(&mut self, err: f64, lambda: f64, s: S, tighten: bool) -> bool {
+        let tighten = tighten && err <= 0.0;
         let side = if err > 0.0 { &mut self.late } else { &mut self.early };
         let closer = side.as_ref().is_none_or(|x| err.abs() < x.0.abs() || (tighten && err.abs() <= x.0.abs() + 1e-9 && lambda < x.1));
         if closer {
@@ -722,12 +721,12 @@ fn fit_lambda<S>(
 ) -> Result<Fit<S>> {
     let (lambda_min, lambda_max) = (1e-3, 1e13);
     let (x_min, x_max) = (f64::ln(lambda_min), f64::ln(lambda_max));
-    let mut fit = Fit { late: None, early: None, mixed: None, tighten: false };
-    // the time error at `x`, or 0 (a hit) once the search may end
-    let mut try_x = |x: f64, fit: &mut Fit<S>| -> Result<f64> {
+    let mut fit = Fit { late: None, early: None, mixed: None };
+    // the time error at `x`, or 0 (a hit) once the search may end; `tighten`: see `Fit::keep`
+    let mut try_x = |x: f64, fit: &mut Fit<S>, tighten: bool| -> Result<f64> {
         let (t, s) = eval(x.exp())?;
         let g = t - target;
-        let closer = fit.keep(g, x.exp(), s);
+        let closer = fit.keep(g, x.exp(), s, tighten);
         if closer && g.abs() > tol && fit.bracket().is_some_and(|(l, e)| l - e <= span) {
             if let Some(m) = mix(fit) {
                 fit.mixed = Some(m);
@@ -736,7 +735,7 @@ fn fit_lambda<S>(
         Ok(if g.abs() <= tol || fit.mixed.as_ref().is_some_and(|m| m.0) { 0.0 } else { g })
     };
     let x0 = start.clamp(lambda_min, lambda_max).ln();
-    let g0 = try_x(x0, &mut fit)?;
+    let g0 = try_x(x0, &mut fit, false)?;
     'search: {
         if g0 == 0.0 {
             break 'search;
@@ -753,7 +752,7 @@ fn fit_lambda<S>(
             if x > x_max || x < x_min {
                 break 'search;
             }
-            let g = try_x(x, &mut fit)?;
+            let g = try_x(x, &mut fit, false)?;
             if g == 0.0 {
                 break 'search;
             }
@@ -762,8 +761,7 @@ fn fit_lambda<S>(
                 // early at every price: the same drive at the least price is the least energy
                 // of all, which bounds every slower drive's
                 if step < 0.0 {
-                    fit.tighten = true;
-                    try_x(x_min, &mut fit)?;
+                    try_x(x_min, &mut fit, true)?;
                 }
                 break 'search;
             }
@@ -774,7 +772,7 @@ fn fit_lambda<S>(
                 break;
             }
         }
-        crate::numeric::illinois(xa, ga, xb, gb, 0.0, 1e-4, max_iter, |x| try_x(x, &mut fit))?;
+        crate::numeric::illinois(xa, ga, xb, gb, 0.0, 1e-4, max_iter, |x| try_x(x, &mut fit, false))?;
         // a jump of the time: the two sides' drives, however far apart, are all there is to mix
         if !fit.mixed.as_ref().is_some_and(|m| m.0) && span >= 0.0 && fit.bracket().is_some_and(|(l, e)| l.min(-e) > tol) {
             if let Some(m) = mix(&fit) {
