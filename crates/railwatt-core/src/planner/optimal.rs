@@ -28,9 +28,11 @@
 //! The exact running time: the time falls with `lambda` in small jumps (the drives of a discrete
 //! grid), and at some sections in large ones (two near-equivalent drives, such as taking a climb
 //! at speed or not). Once the fit holds drives on either side of the target no more than two
-//! seconds apart, or at the jump, it mixes them: squared speeds interpolated point by point (so
-//! the accelerations interpolate too), kept within what each step can reach, to the target time
-//! within the tolerance. A mix counts when its energy is within 0.1 % of the least any drive of
+//! seconds apart, or at the jump, it mixes them to the target time within the tolerance, in two
+//! ways, the better kept: squared speeds interpolated point by point (so the accelerations
+//! interpolate too), kept within what each step can reach; or spliced, the stretches between the
+//! points where the two drives' speeds cross taken from one or the other, cheapest seconds first
+//! (two drives that differ in structure mix badly point by point). A mix counts when its energy is within 0.1 % of the least any drive of
 //! that time can need by the two drives' time prices (a drive optimal at price `lambda` with time
 //! `t` and energy `E` shows that none of time `T` needs less than `E + lambda (t - T)`); within
 //! 0.01 % it ends the search, else it is taken only where no drive of the search keeps the time.
@@ -1195,14 +1197,36 @@ fn as_good(e: f64, bound: f64, scale: f64) -> bool {
     within(e, bound, scale, MIX_SLACK)
 }
 
-/// The sections' drives mixed between the late and the early side of a fit ([`blend`], one
-/// `theta` for all) to the total time `target` within `tol`, where the mix is as good as the
-/// optimum: no more than [`MIX_SLACK`] above the lower bound that the sides' time prices give at
-/// the target (a drive optimal at price `lambda` with time `t` and energy `E` shows that no drive
-/// of time `T` needs less than `E + lambda (t - T)`).
+/// The sections' drives mixed between the late and the early side of a fit to the total time
+/// `target` within `tol`, where the mix is as good as the optimum: no more than [`MIX_SLACK`]
+/// above the lower bound that the sides' time prices give at the target (a drive optimal at price
+/// `lambda` with time `t` and energy `E` shows that no drive of time `T` needs less than
+/// `E + lambda (t - T)`). Of the two mixes, [`splice_to_time`] and [`blend_to_time`], the one of
+/// less energy.
 fn mix_to_time(driver: &Driver, cases: &[Case], cost: StepCost, fit: &Fit<Vec<Solution>>, target: f64, tol: f64) -> Option<(bool, Vec<Solution>)> {
     let (_, la, a) = fit.late.as_ref()?;
     let (_, lb, b) = fit.early.as_ref()?;
+    let total = |s: &[Solution]| -> (f64, f64) { (s.iter().map(|x| x.run.time_s).sum(), s.iter().map(|x| x.energy_j).sum()) };
+    let ((ta, ea), (tb, eb)) = (total(a), total(b));
+    // the time price between the sides' as the time lies between theirs
+    let f = if ta > tb { ((ta - target) / (ta - tb)).clamp(0.0, 1.0) } else { 0.5 };
+    let lambda = (1.0 - f) * la + f * lb;
+    let cands = [splice_to_time(driver, cases, cost, a, b, target, tol), blend_to_time(driver, cases, a, b, target, tol)];
+    let sols = cands
+        .into_iter()
+        .flatten()
+        .map(|v| cases.iter().zip(v).map(|(c, v)| trace(driver.veh, c.grid, cost, v, lambda)).collect::<Vec<Solution>>())
+        .min_by(|x, y| total(x).1.total_cmp(&total(y).1))?;
+    let (t, e) = total(&sols);
+    let bound = (ea + la * (ta - t)).max(eb + lb * (tb - t));
+    let scale = ea.abs().max(eb.abs());
+    as_good(e, bound, scale).then(|| (within(e, bound, scale, MIX_TIGHT), sols))
+}
+
+/// The sections' speeds mixed between the late drives `a` and the early ones `b`: squared speeds
+/// interpolated point by point (one `theta` for all, so that the accelerations interpolate too),
+/// kept within reach ([`blend`]), to the total time `target` within `tol`.
+fn blend_to_time(driver: &Driver, cases: &[Case], a: &[Solution], b: &[Solution], target: f64, tol: f64) -> Option<Vec<Vec<f64>>> {
     // the time of the plain mix (squared speeds mixed, not yet kept within reach)
     let plain = |theta: f64| -> f64 {
         cases
@@ -1222,7 +1246,6 @@ fn mix_to_time(driver: &Driver, cases: &[Case], cost: StepCost, fit: &Fit<Vec<So
     };
     // theta for the target less what keeping the steps within reach adds, a few times over
     let mut offset = 0.0;
-    let mut found = None;
     for _ in 0..4 {
         let want = target - offset;
         let (g0, g1) = (plain(0.0) - want, plain(1.0) - want);
@@ -1238,17 +1261,147 @@ fn mix_to_time(driver: &Driver, cases: &[Case], cost: StepCost, fit: &Fit<Vec<So
             cases.iter().zip(a.iter().zip(b)).map(|(c, (sa, sb))| blend(driver, c.grid, &c.all_out.v, &sa.run.v, &sb.run.v, theta)).collect::<Option<_>>()?;
         let t: f64 = cases.iter().zip(&v).map(|(c, v)| running_time(c.grid, v)).sum();
         if (t - target).abs() <= tol {
-            found = Some((theta, v));
-            break;
+            return Some(v);
         }
         offset = t - plain(theta);
     }
-    let (theta, v) = found?;
-    let lambda = (1.0 - theta) * la + theta * lb;
-    let sols: Vec<Solution> = cases.iter().zip(v).map(|(c, v)| trace(driver.veh, c.grid, cost, v, lambda)).collect();
-    let total = |s: &[Solution]| -> (f64, f64) { (s.iter().map(|x| x.run.time_s).sum(), s.iter().map(|x| x.energy_j).sum()) };
-    let ((ta, ea), (tb, eb), (t, e)) = (total(a), total(b), total(&sols));
-    let bound = (ea + la * (ta - t)).max(eb + lb * (tb - t));
-    let scale = ea.abs().max(eb.abs());
-    as_good(e, bound, scale).then(|| (within(e, bound, scale, MIX_TIGHT), sols))
+    None
+}
+
+/// A stretch of a section's grid points where the early drive's speeds lie on one side of the late
+/// one's, with what driving it as the early drive does (the steps into and out of it from the late
+/// drive included) changes: time (s) and energy (J).
+struct Stretch {
+    case: usize,
+    first: usize,
+    last: usize,
+    dt: f64,
+    de: f64,
+}
+
+/// The sections' speeds spliced from the late drives `a` and the early ones `b` to the total time
+/// `target` within `tol`: the stretches between the points where their speeds cross
+/// ([`Stretch`]) taken from one drive or the other, those that buy time cheapest (the least
+/// energy per second) from the early one, and the last of them mixed in squared speed. Two drives
+/// of one time price that differ in structure (a climb taken at speed or not) mix badly point by
+/// point; spliced, they lie close to the straight line between them in time and energy, which is
+/// the least energy at the times between them where both are optimal.
+fn splice_to_time(driver: &Driver, cases: &[Case], cost: StepCost, a: &[Solution], b: &[Solution], target: f64, tol: f64) -> Option<Vec<Vec<f64>>> {
+    let veh = driver.veh;
+    // time and energy of the steps `from..to` of case `i` through the speeds `v(k)`
+    let local = |i: usize, from: usize, to: usize, v: &dyn Fn(usize) -> f64| -> (f64, f64) {
+        let g = cases[i].grid;
+        (from..to).fold((0.0, 0.0), |(t, e), k| {
+            let (v0, v1) = (v(k), v(k + 1));
+            let ds = g.s[k + 1] - g.s[k];
+            let dt = 2.0 * ds / (v0 + v1);
+            (t + dt, e + cost.energy(veh, g, k, v0, v1, ds, dt).0)
+        })
+    };
+    let mixed = |i: usize, st: (usize, usize), theta: f64| {
+        let (va, vb) = (&a[i].run.v, &b[i].run.v);
+        move |k: usize| {
+            if k < st.0 || k > st.1 {
+                va[k]
+            } else {
+                ((1.0 - theta) * va[k] * va[k] + theta * vb[k] * vb[k]).sqrt()
+            }
+        }
+    };
+    let mut stretches = Vec::new();
+    for (i, c) in cases.iter().enumerate() {
+        let (va, vb) = (&a[i].run.v, &b[i].run.v);
+        let side = |k: usize| {
+            let d = vb[k] - va[k];
+            if d.abs() <= 1e-9 * (1.0 + va[k]) {
+                0
+            } else {
+                d.signum() as i8
+            }
+        };
+        let n = c.grid.steps();
+        let mut k = 1;
+        while k < n {
+            let s = side(k);
+            if s == 0 {
+                k += 1;
+                continue;
+            }
+            let first = k;
+            while k + 1 < n && side(k + 1) == s {
+                k += 1;
+            }
+            let (t0, e0) = local(i, first - 1, k + 1, &|j| va[j]);
+            let (t1, e1) = local(i, first - 1, k + 1, &mixed(i, (first, k), 1.0));
+            stretches.push(Stretch { case: i, first, last: k, dt: t1 - t0, de: e1 - e0 });
+            k += 1;
+        }
+    }
+    // time price `mu` (>= 0) swept upward: a stretch is taken from the early drive where its
+    // energy less `mu` times the time it saves is negative; each breakpoint takes a stretch that
+    // saves time or gives back one that loses it, so the time falls stretch by stretch
+    let taken_at_zero = |s: &Stretch| s.de < 0.0 || (s.de == 0.0 && s.dt < 0.0);
+    let mut events: Vec<(f64, usize)> = stretches.iter().enumerate().filter(|(_, s)| s.dt * s.de < 0.0).map(|(j, s)| (-s.de / s.dt, j)).collect();
+    events.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let t_a: f64 = a.iter().map(|s| s.run.time_s).sum();
+    let t_zero = t_a + stretches.iter().filter(|s| taken_at_zero(s)).map(|s| s.dt).sum::<f64>();
+    if t_zero < target - tol {
+        return None;
+    }
+    // the time wanted of the stretches' sum, corrected by what keeping the steps within reach and
+    // the stretches' shared steps add, a few times over
+    let mut want = target;
+    for _ in 0..4 {
+        // how much of each stretch is taken from the early drive: all or nothing, but for the
+        // one at which the time reaches `want`
+        let mut theta = vec![0.0; stretches.len()];
+        for (j, s) in stretches.iter().enumerate() {
+            if taken_at_zero(s) {
+                theta[j] = 1.0;
+            }
+        }
+        let mut t = t_zero;
+        for &(_, j) in &events {
+            let s = &stretches[j];
+            let (from, to) = (theta[j], 1.0 - theta[j]);
+            if t - s.dt.abs() > want {
+                theta[j] = to;
+                t -= s.dt.abs();
+                continue;
+            }
+            // this one partly: its own time down by what is left
+            let st = (s.first, s.last);
+            let lt = |x: f64| local(s.case, s.first - 1, s.last + 1, &mixed(s.case, st, x)).0;
+            let goal = lt(from) - (t - want);
+            let (g0, g1) = (lt(from) - goal, lt(to) - goal);
+            let mut x = from;
+            let _ = crate::numeric::illinois(from, g0, to, g1, 1e-3 * tol, 1e-12, 60, |y| {
+                x = y;
+                Ok::<_, std::convert::Infallible>(lt(y) - goal)
+            });
+            theta[j] = x;
+            t = want;
+            break;
+        }
+        if t > want + tol {
+            return None;
+        }
+        let mut wanted: Vec<Vec<f64>> = a.iter().map(|s| s.run.v.clone()).collect();
+        for (s, &x) in stretches.iter().zip(&theta) {
+            if x > 0.0 {
+                let m = mixed(s.case, (s.first, s.last), x);
+                for (k, w) in (s.first..).zip(&mut wanted[s.case][s.first..=s.last]) {
+                    *w = m(k);
+                }
+            }
+        }
+        let v: Vec<Vec<f64>> =
+            cases.iter().zip(&wanted).map(|(c, w)| follow(driver, c.grid, &c.all_out.v, &[0.0], |k| w[k], |_| true)).collect::<Option<_>>()?;
+        let t: f64 = cases.iter().zip(&v).map(|(c, v)| running_time(c.grid, v)).sum();
+        if (t - target).abs() <= tol {
+            return Some(v);
+        }
+        want -= t - target;
+    }
+    None
 }
