@@ -159,9 +159,8 @@ fn keeps_the_time_where_it_jumps_with_the_time_price() {
     }
 }
 
-#[test]
-fn matches_the_reference_on_a_real_profile() {
-    // the first section of the Yizhuang line (real limits and gradients), a metro train
+/// The first section of the Yizhuang metro line (real limits and gradients).
+fn yizhuang_first_section() -> railwatt_core::spec::track::TrackSpec {
     let full = track("yizhuang_metro");
     let mut rows = Vec::new();
     let mut stops = 0;
@@ -174,8 +173,12 @@ fn matches_the_reference_on_a_real_profile() {
             break;
         }
     }
-    let k = railwatt_core::spec::track::TrackSpec { name: "yizhuang_1".into(), source: String::new(), rows };
-    against_reference("metro_750v", &k, "Yizhuang section 1");
+    railwatt_core::spec::track::TrackSpec { name: "yizhuang_1".into(), source: String::new(), rows }
+}
+
+#[test]
+fn matches_the_reference_on_a_real_profile() {
+    against_reference("metro_750v", &yizhuang_first_section(), "Yizhuang section 1");
 }
 
 /// The planned speed at position `s` (steps of constant acceleration in time: `v^2` linear in
@@ -395,23 +398,32 @@ fn pantograph_energy(veh: &Vehicle, map: &railwatt_core::planner::optimal::Panto
         .sum()
 }
 
+/// The pantograph objective against the reference DP (its controls with levels of the force, as
+/// the chain's table needs: see `reference_dp::reference_with`) on the regional train (T01) and the
+/// metro (T03), on the planner's grid and on the grid halved in space and speed.
 #[test]
 fn the_pantograph_objective_matches_the_reference_on_its_grid_and_the_halved_one() {
     use railwatt_core::planner::optimal::{Objective, PantographMap, StepCost};
-    let t = train("regional_emu_15kv");
-    let g = common::topology(t.topology.as_deref().unwrap());
-    let bare = railwatt_core::spec::SimulationOptions { storage: railwatt_core::spec::StorageChoice::None, ..Default::default() };
-    let map = PantographMap::new(&railwatt_core::Model::compile(&t, &g, &bare).unwrap(), false).unwrap();
-    let veh = Vehicle::from_spec(&t.vehicle);
-    let cost = StepCost::Pantograph(&map);
-    for (what, rows, margin) in [
-        ("flat 3 km", vec![("A", 0.0, 140.0, 0.0), ("B", 3.0, 140.0, 0.0)], 0.25),
-        ("+10 / 0 / -15 per mille", vec![("A", 0.0, 120.0, 0.0), ("", 1.0, 120.0, 10.0), ("", 2.0, 120.0, 10.0), ("B", 3.0, 120.0, -5.0)], 0.2),
+    let graded = [("A", 0.0, 120.0, 0.0), ("", 1.0, 120.0, 10.0), ("", 2.0, 120.0, 10.0), ("B", 3.0, 120.0, -5.0)];
+    let regional = |rows: &[(&str, f64, f64, f64)], margin: f64| {
+        let veh = Vehicle::from_spec(&train("regional_emu_15kv").vehicle);
+        let all_out = plan(&veh, &single_stop(rows, 1e5), &PlanOptions { mode: Mode::AllOut, ..Default::default() }).unwrap().sections[0].achieved_s;
+        single_stop(rows, (all_out * (1.0 + margin)).round())
+    };
+    // the gap allowed: the 0.1 %; the metro's section is at 0.10-0.12 % on the planner's
+    // grid (where the halved grid is at -0.004 %)
+    for (tn, what, k, gap) in [
+        ("regional_emu_15kv", "flat 3 km", regional(&[("A", 0.0, 140.0, 0.0), ("B", 3.0, 140.0, 0.0)], 0.25), 1e-3),
+        ("regional_emu_15kv", "+10 / 0 / -15 per mille", regional(&graded, 0.2), 1e-3),
+        ("metro_750v", "Yizhuang section 1", yizhuang_first_section(), 1.5e-3),
     ] {
-        let all_out = plan(&veh, &single_stop(&rows, 1e5), &PlanOptions { mode: Mode::AllOut, ..Default::default() }).unwrap().sections[0].achieved_s;
-        let k = single_stop(&rows, (all_out * (1.0 + margin)).round());
-        let (tr, er) = reference_dp::reference_with(&veh, &k, 0.05, 24, 5.0, |g, kk, v0, v1, ds, dt| cost.energy(&veh, g, kk, v0, v1, ds, dt).0);
-        // the planner's grid and the grid halved in space and speed
+        let t = train(tn);
+        let g = common::topology(t.topology.as_deref().unwrap());
+        let bare = railwatt_core::spec::SimulationOptions { storage: railwatt_core::spec::StorageChoice::None, ..Default::default() };
+        let map = PantographMap::new(&railwatt_core::Model::compile(&t, &g, &bare).unwrap(), false).unwrap();
+        let veh = Vehicle::from_spec(&t.vehicle);
+        let cost = StepCost::Pantograph(&map);
+        let (tr, er) = reference_dp::reference_with(&veh, &k, 0.05, (12, 20), 5.0, |g, kk, v0, v1, ds, dt| cost.energy(&veh, g, kk, v0, v1, ds, dt).0);
         for (step, dv) in [(5.0, 0.05), (2.5, 0.025)] {
             let opts = PlanOptions { mode: Mode::EnergyOptimal, objective: Objective::Pantograph, max_step_m: step, speed_step_mps: dv, ..Default::default() };
             let p = railwatt_core::planner::plan_with(&veh, &k, &opts, Some(&map), None).unwrap();
@@ -421,14 +433,14 @@ fn the_pantograph_objective_matches_the_reference_on_its_grid_and_the_halved_one
             let lambda = s.time_price_kw.unwrap() * 1e3 + map.standstill_w();
             let e = pantograph_energy(&veh, &map, &p) + lambda * (s.achieved_s - tr);
             println!(
-                "{what}, steps {step} m, {dv} m/s: planner {:.4} kWh at {tr:.2} s ({:.2} s planned), reference {:.4} kWh: {:+.3} %",
+                "{tn}, {what}, steps {step} m, {dv} m/s: planner {:.4} kWh at {tr:.2} s ({:.2} s planned), reference {:.4} kWh: {:+.3} %",
                 e / 3.6e6,
                 s.achieved_s,
                 er / 3.6e6,
                 100.0 * (e / er - 1.0)
             );
             assert!((s.achieved_s - s.scheduled_s).abs() <= 0.05 + 1e-9, "{what}: {} s for {} s", s.achieved_s, s.scheduled_s);
-            assert!((e / er - 1.0).abs() <= 0.003, "{what}, steps {step} m: planner {e} J, reference {er} J");
+            assert!((e / er - 1.0).abs() <= gap, "{what}, steps {step} m: planner {e} J, reference {er} J");
         }
     }
 }

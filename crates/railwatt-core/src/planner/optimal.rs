@@ -44,8 +44,8 @@
 //!
 //! Objectives: traction energy at the wheel (regeneration not credited, as other tools count it),
 //! or net energy at the pantograph through the train's chain ([`PantographMap`]). The chain's
-//! losses are not linear in the force, so there a step may also end at a few partial-traction
-//! levels between coasting and full traction ([`PARTIAL_LEVELS`]).
+//! losses are not linear in the force, so there a step may also end at partial levels between
+//! coasting and full traction or full braking ([`PARTIAL_LEVELS`]).
 
 use super::line::{Line, SectionGrid};
 use super::section::{Drive, Driver, SectionRun};
@@ -228,14 +228,17 @@ fn same_step(g: &SectionGrid, a: usize, b: usize) -> bool {
         && g.neutral[a] == g.neutral[b]
 }
 
-/// The pantograph objective's partial-traction levels: besides the speed states, a step may end at
-/// `i / PARTIAL_LEVELS` (`0 < i < PARTIAL_LEVELS`) of the way from coasting to full traction in
-/// squared speed (so, nearly, at that fraction of the effort curve). The chain's losses are not
-/// linear in the force, so a force the speed states cannot give is not as good as alternating
-/// between two they can; and the finer the steps, the fewer forces the states give (a step of
-/// `ds` metres from `v` to the next state needs `v dv / ds` of acceleration): without these levels
-/// the energy rose as the grid was refined.
-const PARTIAL_LEVELS: usize = 4;
+/// The pantograph objective's partial levels: besides the speed states, a step may end at
+/// `i / PARTIAL_LEVELS` (`0 < i < PARTIAL_LEVELS`) of the way from coasting to full traction, and
+/// from coasting to full braking, in squared speed (so, nearly, at that fraction of the effort
+/// curve or of the brake). The chain's losses are not linear in the force, so a force the speed
+/// states cannot give is not as good as alternating between two they can; and the finer the steps,
+/// the fewer forces the states give (a step of `ds` metres from `v` to the next state needs
+/// `v dv / ds` of acceleration): without these levels the energy rose as the grid was refined.
+/// Ten lie on every other force line of the chain's table ([`MAP_NX`]: linear between its lines),
+/// where the energy converges (within 0.02 % between a grid and its halving, against 0.04 % with
+/// eight levels each way and 0.04-0.15 % with four for traction only).
+const PARTIAL_LEVELS: usize = (MAP_NX - 1) / 4;
 
 /// The least speed that counts as moving where a standstill would be a dead end, m/s.
 const STALL_MPS: f64 = 1e-6;
@@ -506,12 +509,14 @@ impl<'a> Dp<'a> {
                     emit(x, None);
                 }
             }
-            if matches!(self.cost, StepCost::Pantograph(_)) && coast < highest {
-                for i in 1..PARTIAL_LEVELS {
-                    let f = i as f64 / PARTIAL_LEVELS as f64;
-                    let x = (coast * coast + f * (highest * highest - coast * coast)).sqrt();
-                    if x > lo && x < hi {
-                        emit(x, None);
+            if matches!(self.cost, StepCost::Pantograph(_)) {
+                for end in [highest, lowest] {
+                    for i in 1..PARTIAL_LEVELS {
+                        let f = i as f64 / PARTIAL_LEVELS as f64;
+                        let x = (coast * coast + f * (end * end - coast * coast)).max(0.0).sqrt();
+                        if x > lo && x < hi {
+                            emit(x, None);
+                        }
                     }
                 }
             }
@@ -1211,8 +1216,7 @@ fn mix_to_time(driver: &Driver, cases: &[Case], cost: StepCost, fit: &Fit<Vec<So
     // the time price between the sides' as the time lies between theirs
     let f = if ta > tb { ((ta - target) / (ta - tb)).clamp(0.0, 1.0) } else { 0.5 };
     let lambda = (1.0 - f) * la + f * lb;
-    let cands = [splice_to_time(driver, cases, cost, a, b, target, tol), blend_to_time(driver, cases, a, b, target, tol)];
-    let sols = cands
+    let sols = [splice_to_time(driver, cases, cost, a, b, target, tol), blend_to_time(driver, cases, a, b, target, tol)]
         .into_iter()
         .flatten()
         .map(|v| cases.iter().zip(v).map(|(c, v)| trace(driver.veh, c.grid, cost, v, lambda)).collect::<Vec<Solution>>())

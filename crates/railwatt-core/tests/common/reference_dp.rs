@@ -18,16 +18,21 @@ pub fn reference(veh: &Vehicle, k: &railwatt_core::spec::track::TrackSpec, h: f6
         let f: f64 = veh.step_forces(a, 0.5 * (v0 + v1), g.tunnel[kk], g.gradient_permille[kk], g.radius[kk]).iter().sum();
         f.max(0.0) * ds
     };
-    reference_with(veh, k, h, m, step_m, wheel)
+    reference_with(veh, k, h, (m, 0), step_m, wheel)
 }
 
 /// As [`reference`], with the energy of step `kk` of the grid from `v0` to `v1` over `ds` metres in
-/// `dt` seconds given by `energy` (for another objective). Returns (time s, energy J).
+/// `dt` seconds given by `energy` (for another objective), and `levels - 1` more controls each way
+/// (`controls = (m, levels)`): `i / levels` of the way from coasting to full traction and from
+/// coasting to the service brake in squared speed, so at nearly even fractions of the force. An
+/// objective whose cost is not linear in the force (through a chain, tabulated over fractions of
+/// the effort curve) needs them: a force between two controls is then not as good as alternating
+/// between them. Returns (time s, energy J).
 pub fn reference_with(
     veh: &Vehicle,
     k: &railwatt_core::spec::track::TrackSpec,
     h: f64,
-    m: usize,
+    (m, levels): (usize, usize),
     step_m: f64,
     energy: impl Fn(&SectionGrid, usize, f64, f64, f64, f64) -> f64,
 ) -> (f64, f64) {
@@ -85,6 +90,11 @@ pub fn reference_with(
         let lo = d.brake_step(&g, kk, v0, ds).min(coast).min(hi);
         let mut c: Vec<f64> = (0..=m).map(|i| lo + (hi - lo) * i as f64 / m as f64).collect();
         c.extend([coast, v0].into_iter().filter(|&x| x >= lo && x <= hi));
+        for end in [hi, lo] {
+            c.extend(
+                (1..levels).map(|i| (coast * coast + (end * end - coast * coast) * i as f64 / levels as f64).max(0.0).sqrt()).filter(|&x| x >= lo && x <= hi),
+            );
+        }
         c.retain(|&x| x > 0.0 || v0 > 0.0);
         c
     };
