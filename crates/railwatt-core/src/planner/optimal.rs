@@ -765,10 +765,15 @@ fn fit_lambda<S>(
             }
             same = if (g - ga).abs() <= 1e-9 * (1.0 + g.abs()) { same + 1 } else { 0 };
             if same >= 3 {
-                // early at every price: the same drive at the least price is the least energy
-                // of all, which bounds every slower drive's
+                // early at every price, seemingly: the same drive at the least price is the
+                // least energy of all, which bounds every slower drive's; where the drive there
+                // is late after all (the time jumps between), that bracket is searched
                 if step < 0.0 {
-                    try_x(x_min, &mut fit, true)?;
+                    let g = try_x(x_min, &mut fit, true)?;
+                    if g > 0.0 {
+                        (xb, gb) = (x_min, g);
+                        break;
+                    }
                 }
                 break 'search;
             }
