@@ -1,6 +1,6 @@
 //! Energy-optimal planning over a family of sections (release build): 200 seeded random sections
 //! (2-70 km, gradients to +-35 per mille, speed limits 40-300 km/h, neutral sections, margins
-//! 3-40 %), a pathological climb and the library lines. Prints, per length class, the median and
+//! 3-40 %), a pathological climb and the library lines (these for both objectives). Prints, per length class, the median and
 //! worst planning time, the miss of the scheduled time and the energy gap between the planner's
 //! grid and its halving; on the short sections also the gap to the tests' plain reference DP.
 //!
@@ -12,10 +12,12 @@
 mod common;
 
 use common::{lib, pathological_climb, reference_dp};
-use railwatt_core::planner::{plan, Mode, Plan, PlanOptions};
+use railwatt_core::planner::optimal::{Objective, PantographMap};
+use railwatt_core::planner::{plan, plan_with, Mode, Plan, PlanOptions};
 use railwatt_core::spec::track::{TrackRow, TrackSpec};
-use railwatt_core::spec::TrainSpec;
+use railwatt_core::spec::{SimulationOptions, StorageChoice, TrainSpec};
 use railwatt_core::vehicle::Vehicle;
+use railwatt_core::Model;
 use std::time::Instant;
 
 /// A small seeded generator (splitmix64).
@@ -263,11 +265,23 @@ fn main() {
     {
         let veh = vehicle(tn);
         let k = common::track(kn);
-        let opts = PlanOptions { mode: Mode::EnergyOptimal, ..Default::default() };
-        let t0 = Instant::now();
-        let p = plan(&veh, &k, &opts).expect("library line plans");
-        let ms = t0.elapsed().as_secs_f64() * 1e3;
-        let miss = p.sections.iter().filter(|s| s.mode == "energy-optimal").map(|s| (s.achieved_s - s.scheduled_s).abs()).fold(0.0, f64::max);
-        println!("{kn} ({tn}): {ms:.1} ms, {:.1} ms per section, {:.2} ms per km, worst time miss {miss:.3} s", ms / sections, ms / (p.distance_m / 1e3));
+        // the pantograph objective through the train's chain (its table built once, not timed)
+        let t = common::train(tn);
+        let bare = SimulationOptions { storage: StorageChoice::None, ..Default::default() };
+        let model = Model::compile(&t, &common::topology(t.topology.as_deref().unwrap_or("T01")), &bare).expect("library train compiles");
+        let map = PantographMap::new(&model, false).expect("the chain's table");
+        for objective in [Objective::Wheel, Objective::Pantograph] {
+            let opts = PlanOptions { mode: Mode::EnergyOptimal, objective, ..Default::default() };
+            let t0 = Instant::now();
+            let p = plan_with(&veh, &k, &opts, Some(&map), None).expect("library line plans");
+            let ms = t0.elapsed().as_secs_f64() * 1e3;
+            let miss = p.sections.iter().filter(|s| s.mode == "energy-optimal").map(|s| (s.achieved_s - s.scheduled_s).abs()).fold(0.0, f64::max);
+            println!(
+                "{kn} ({tn}), {} objective: {ms:.1} ms, {:.1} ms per section, {:.2} ms per km, worst time miss {miss:.3} s",
+                objective.name(),
+                ms / sections,
+                ms / (p.distance_m / 1e3)
+            );
+        }
     }
 }
