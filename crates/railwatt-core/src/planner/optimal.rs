@@ -32,13 +32,14 @@
 //! ways, the better kept: squared speeds interpolated point by point (so the accelerations
 //! interpolate too), kept within what each step can reach; or spliced, the stretches between the
 //! points where the two drives' speeds cross taken from one or the other, cheapest seconds first
-//! (two drives that differ in structure mix badly point by point). A mix counts when its energy is within 0.1 % of the least any drive of
-//! that time can need by the two drives' time prices (a drive optimal at price `lambda` with time
-//! `t` and energy `E` shows that none of time `T` needs less than `E + lambda (t - T)`); within
-//! 0.01 % it ends the search, else it is taken only where no drive of the search keeps the time.
-//! A drive that comes early at every price (free braking on steep descents) is recognised by its
-//! time, unchanged over three steps of the price, solved once more at the least price (where it
-//! is the least energy of all, the bound of every slower drive), and held under a speed cap
+//! (two drives that differ in structure mix badly point by point). A mix counts when its energy
+//! is within 0.1 % of the least any drive of that time can need by the two drives' time prices (a
+//! drive optimal at price `lambda` with time `t` and energy `E` shows that none of time `T` needs
+//! less than `E + lambda (t - T)`); within 0.01 % it ends the search, else it is taken only where
+//! no drive of the search keeps the time. A drive that comes early at every price (free braking on
+//! steep descents) is recognised by its time, unchanged over three steps of the price, solved once
+//! more at the least price (where it is the least energy of all, the bound of every slower drive;
+//! where it is late there after all, the search goes on between), and held under a speed cap
 //! instead, braking alone where it had no traction; failing that, a speed-capped DP, searched in
 //! a band around the early drive under the cap (re-centred where it binds, the full range last).
 //!
