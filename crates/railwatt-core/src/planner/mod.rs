@@ -281,7 +281,7 @@ pub fn plan_with(veh: &Vehicle, track: &TrackSpec, opts: &PlanOptions, pantograp
         for k in 0..grid.steps() {
             let mut step = |s: f64, s1: f64, v0: f64, v1: f64, drive: Drive| {
                 let ds = s1 - s;
-                let dt = 2.0 * ds / (v0 + v1);
+                let dt = section::step_time(ds, v0, v1);
                 steps.push(Step {
                     t,
                     dt,

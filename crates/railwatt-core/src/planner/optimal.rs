@@ -49,7 +49,7 @@
 //! coasting and full traction or full braking ([`PARTIAL_LEVELS`]).
 
 use super::line::{Line, SectionGrid};
-use super::section::{Drive, Driver, SectionRun};
+use super::section::{step_time, Drive, Driver, SectionRun};
 use crate::error::{Error, Result};
 use crate::numeric::bisect;
 use crate::simulate::Model;
@@ -236,9 +236,10 @@ fn same_step(g: &SectionGrid, a: usize, b: usize) -> bool {
 /// states cannot give is not as good as alternating between two they can; and the finer the steps,
 /// the fewer forces the states give (a step of `ds` metres from `v` to the next state needs
 /// `v dv / ds` of acceleration): without these levels the energy rose as the grid was refined.
-/// Ten lie on every other force line of the chain's table ([`MAP_NX`]: linear between its lines),
-/// where the energy converges (within 0.02 % between a grid and its halving, against 0.04 % with
-/// eight levels each way and 0.04-0.15 % with four for traction only).
+/// Ten lie on every other force line of the chain's table ([`MAP_NX`]: linear between its lines).
+/// With them the tests' regional sections come within 0.03 % of the reference on the planner's
+/// grid and on its halving (four levels for traction only: up to 0.15 %), the metro's within
+/// 0.1 %; twenty, on every line, gave 0.003-0.13 % less at twice the cost.
 const PARTIAL_LEVELS: usize = (MAP_NX - 1) / 4;
 
 /// The least speed that counts as moving where a standstill would be a dead end, m/s.
@@ -342,7 +343,7 @@ fn trace(veh: &Vehicle, g: &SectionGrid, cost: StepCost, v: Vec<f64>, lambda: f6
     for k in 0..n {
         let (v0, v1) = (v[k], v[k + 1]);
         let ds = g.s[k + 1] - g.s[k];
-        let dt = 2.0 * ds / (v0 + v1);
+        let dt = step_time(ds, v0, v1);
         let (ek, f) = cost.energy(veh, g, k, v0, v1, ds, dt);
         run.drive.push(if f > f_tol {
             if (v1 - v0).abs() <= 1e-9 * (1.0 + v0) {
@@ -392,12 +393,17 @@ fn follow(driver: &Driver, g: &SectionGrid, u: &[f64], start: &[f64], want: impl
 /// a mix of two feasible steps can exceed the effort curve a little where it is convex in the
 /// squared speed).
 fn blend(driver: &Driver, g: &SectionGrid, u: &[f64], a: &[f64], b: &[f64], theta: f64) -> Option<Vec<f64>> {
-    follow(driver, g, u, &[0.0], |k| ((1.0 - theta) * a[k] * a[k] + theta * b[k] * b[k]).sqrt(), |_| true)
+    follow(driver, g, u, &[0.0], |k| mixed_speed(a[k], b[k], theta), |_| true)
+}
+
+/// The speed between `a` (`theta = 0`) and `b` (1) in squared speed, m/s.
+fn mixed_speed(a: f64, b: f64, theta: f64) -> f64 {
+    ((1.0 - theta) * a * a + theta * b * b).sqrt()
 }
 
 /// Running time of the speeds `v` at the grid points, s.
 fn running_time(g: &SectionGrid, v: &[f64]) -> f64 {
-    (0..g.steps()).map(|k| 2.0 * (g.s[k + 1] - g.s[k]) / (v[k] + v[k + 1])).sum()
+    (0..g.steps()).map(|k| step_time(g.s[k + 1] - g.s[k], v[k], v[k + 1])).sum()
 }
 
 impl<'a> Dp<'a> {
@@ -567,7 +573,7 @@ impl<'a> Dp<'a> {
                 };
                 self.transitions(k, v0, capped_reach(self.grid, self.u, k, raw), |v1, at| {
                     if let Some((j, w)) = at.map(|j| (j, 0.0)).or_else(|| self.locate(k + 1, v1)) {
-                        let dt = 2.0 * ds / (v0 + v1);
+                        let dt = step_time(ds, v0, v1);
                         let (e, _) = self.cost.energy(veh, self.grid, k, v0, v1, ds, dt);
                         t_e.push(e as f32);
                         t_dt.push(dt as f32);
@@ -651,7 +657,7 @@ impl<'a> Dp<'a> {
             let mut best = (f64::INFINITY, 0.0);
             self.transitions(k, v0, reach(self.driver, g, self.u, k, v0), |v1, at| {
                 if let Some((j, w)) = at.map(|j| (j, 0.0)).or_else(|| self.locate(k + 1, v1)) {
-                    let dt = 2.0 * ds / (v0 + v1);
+                    let dt = step_time(ds, v0, v1);
                     let (ek, _) = self.cost.energy(veh, g, k, v0, v1, ds, dt);
                     let val = ek + lambda * dt + self.interp(k + 1, j, w);
                     if val < best.0 {
@@ -1243,11 +1249,11 @@ fn blend_to_time(driver: &Driver, cases: &[Case], a: &[Solution], b: &[Solution]
             .iter()
             .zip(a.iter().zip(b))
             .map(|(c, (sa, sb))| {
-                let m = |k: usize| ((1.0 - theta) * sa.run.v[k] * sa.run.v[k] + theta * sb.run.v[k] * sb.run.v[k]).sqrt();
+                let m = |k: usize| mixed_speed(sa.run.v[k], sb.run.v[k], theta);
                 let (mut t, mut m0) = (0.0, m(0));
                 for k in 0..c.grid.steps() {
                     let m1 = m(k + 1);
-                    t += 2.0 * (c.grid.s[k + 1] - c.grid.s[k]) / (m0 + m1);
+                    t += step_time(c.grid.s[k + 1] - c.grid.s[k], m0, m1);
                     m0 = m1;
                 }
                 t
@@ -1304,7 +1310,7 @@ fn splice_to_time(driver: &Driver, cases: &[Case], cost: StepCost, a: &[Solution
         (from..to).fold((0.0, 0.0), |(t, e), k| {
             let (v0, v1) = (v(k), v(k + 1));
             let ds = g.s[k + 1] - g.s[k];
-            let dt = 2.0 * ds / (v0 + v1);
+            let dt = step_time(ds, v0, v1);
             (t + dt, e + cost.energy(veh, g, k, v0, v1, ds, dt).0)
         })
     };
@@ -1314,7 +1320,7 @@ fn splice_to_time(driver: &Driver, cases: &[Case], cost: StepCost, a: &[Solution
             if k < st.0 || k > st.1 {
                 va[k]
             } else {
-                ((1.0 - theta) * va[k] * va[k] + theta * vb[k] * vb[k]).sqrt()
+                mixed_speed(va[k], vb[k], theta)
             }
         }
     };
@@ -1360,16 +1366,12 @@ fn splice_to_time(driver: &Driver, cases: &[Case], cost: StepCost, a: &[Solution
     }
     // the time wanted of the stretches' sum, corrected by what keeping the steps within reach and
     // the stretches' shared steps add, a few times over
+    let at_zero: Vec<f64> = stretches.iter().map(|s| if taken_at_zero(s) { 1.0 } else { 0.0 }).collect();
     let mut want = target;
     for _ in 0..4 {
         // how much of each stretch is taken from the early drive: all or nothing, but for the
         // one at which the time reaches `want`
-        let mut theta = vec![0.0; stretches.len()];
-        for (j, s) in stretches.iter().enumerate() {
-            if taken_at_zero(s) {
-                theta[j] = 1.0;
-            }
-        }
+        let mut theta = at_zero.clone();
         let mut t = t_zero;
         for &(_, j) in &events {
             let s = &stretches[j];

@@ -73,6 +73,13 @@ pub struct Split {
     pub before: Drive,
 }
 
+/// Time over `ds` metres from `v0` to `v1` at constant acceleration (`v^2` linear in the
+/// position): the rule of every step of the grid, s.
+#[inline]
+pub fn step_time(ds: f64, v0: f64, v1: f64) -> f64 {
+    2.0 * ds / (v0 + v1)
+}
+
 impl Driver<'_> {
     /// Largest acceleration from traction at speed `v` on step `k`.
     #[inline]
@@ -296,11 +303,11 @@ impl Driver<'_> {
             }
             if let Some(sp) = split {
                 let x = sp.s - g.s[k];
-                t += 2.0 * x / (v0 + sp.v) + 2.0 * (ds - x) / (sp.v + v1);
+                t += step_time(x, v0, sp.v) + step_time(ds - x, sp.v, v1);
                 mode = Drive::Brake;
                 out.split.push(sp);
             } else {
-                t += 2.0 * ds / (v0 + v1);
+                t += step_time(ds, v0, v1);
             }
             out.v.push(v1);
             out.drive.push(mode);
