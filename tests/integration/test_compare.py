@@ -69,7 +69,9 @@ def test_the_files_hold_the_same_figures(compared):
     rows = [[c.value for c in row] for row in wb["Headline"].iter_rows()]
     header, net = rows[0], next(r for r in rows if r[0] == label("energy_pantograph_net_kwh"))
     col = header.index(f"{ETR} - baseline")
-    assert net[col] == d["variants"][1]["delta"]["energy_pantograph_net_kwh"]
+    # a workbook holds numbers to 16 significant digits (xlsxwriter's format), a digit short of
+    # a double's round trip
+    assert net[col] == pytest.approx(d["variants"][1]["delta"]["energy_pantograph_net_kwh"], rel=1e-15)
     total = next(r for r in wb["Breakdown"].iter_rows(values_only=True) if r[0] == "Total")
     assert total[1] == pytest.approx(d["variants"][1]["delta"]["energy_pantograph_net_kwh"], abs=1e-9)
     sections = [r for r in wb["Sections"].iter_rows(values_only=True)]
