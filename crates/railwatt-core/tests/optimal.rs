@@ -193,35 +193,42 @@ fn track_json(k: &railwatt_core::spec::track::TrackSpec) -> String {
     serde_json::to_string(k).unwrap()
 }
 
+/// Both objectives' plans, with their switches inside steps where a mix of two drives has them.
 #[test]
 fn plans_keep_limits_comfort_timetable_and_balance() {
+    use railwatt_core::planner::optimal::{Objective, PantographMap};
     for (tn, kn) in [("regional_emu_15kv", "stgallen_wil"), ("metro_750v", "yizhuang_metro"), ("tram_dlc_750v", "tram_line")] {
         let t = train(tn);
         let veh = Vehicle::from_spec(&t.vehicle);
         let k = track(kn);
-        let o = plan(&veh, &k, &PlanOptions { mode: Mode::EnergyOptimal, ..Default::default() }).unwrap();
+        let topology = t.topology.as_deref().unwrap_or("T01");
+        let bare = railwatt_core::spec::SimulationOptions { storage: railwatt_core::spec::StorageChoice::None, ..Default::default() };
+        let map = PantographMap::new(&railwatt_core::Model::compile(&t, &common::topology(topology), &bare).unwrap(), false).unwrap();
         let a = plan(&veh, &k, &PlanOptions { mode: Mode::AllOut, ..Default::default() }).unwrap();
         let (a_max, b) = veh.comfort.unwrap();
-        for so in &o.steps {
-            // the all-out drive is the braking envelope of every limit (tested with the planner)
-            let (u0, u1) = (speed_at(&a, so.s), speed_at(&a, so.s + so.ds));
-            assert!(so.v1 <= u1 + 1e-9 && so.v0 <= u0 + 1e-9, "{tn} on {kn}: {} m/s above all-out {u1} at {} m", so.v1, so.s);
-            if so.ds > 0.0 {
-                let acc = so.acceleration();
-                assert!(acc <= a_max + 1e-9 && acc >= -b - 1e-9, "{tn} on {kn}: acceleration {acc} at {} m", so.s);
-            }
-        }
-        for s in &o.sections {
-            assert_eq!(s.mode, "energy-optimal");
-            assert!((s.achieved_s - s.scheduled_s).abs() <= 0.05 + 1e-9, "{tn} on {kn}: {} s for {} s", s.achieved_s, s.scheduled_s);
-        }
-        let opts = r#"{"mode": "energy-optimal"}"#;
-        let (p, r) =
-            railwatt_core::plan_and_simulate_documents(&train_json(tn), &topology_json(t.topology.as_deref().unwrap_or("T01")), &track_json(&k), opts, "{}")
+        for objective in [Objective::Wheel, Objective::Pantograph] {
+            let what = format!("{tn} on {kn}, {} objective", objective.name());
+            let o = railwatt_core::planner::plan_with(&veh, &k, &PlanOptions { mode: Mode::EnergyOptimal, objective, ..Default::default() }, Some(&map), None)
                 .unwrap();
-        assert_balanced(&r);
-        assert_eq!(r.summary.traction_limit_exceeded_steps, 0);
-        assert!((r.summary.energy_wheel_traction_kwh - p.energy_wheel_traction_j / 3.6e6).abs() < 1e-9 * r.summary.energy_wheel_traction_kwh);
+            for so in &o.steps {
+                // the all-out drive is the braking envelope of every limit (tested with the planner)
+                let (u0, u1) = (speed_at(&a, so.s), speed_at(&a, so.s + so.ds));
+                assert!(so.v1 <= u1 + 1e-9 && so.v0 <= u0 + 1e-9, "{what}: {} m/s above all-out {u1} at {} m", so.v1, so.s);
+                if so.ds > 0.0 {
+                    let acc = so.acceleration();
+                    assert!(acc <= a_max + 1e-9 && acc >= -b - 1e-9, "{what}: acceleration {acc} at {} m", so.s);
+                }
+            }
+            for s in &o.sections {
+                assert_eq!(s.mode, "energy-optimal");
+                assert!((s.achieved_s - s.scheduled_s).abs() <= 0.05 + 1e-9, "{what}: {} s for {} s", s.achieved_s, s.scheduled_s);
+            }
+            let opts = format!(r#"{{"mode": "energy-optimal", "objective": "{}"}}"#, objective.name());
+            let (p, r) = railwatt_core::plan_and_simulate_documents(&train_json(tn), &topology_json(topology), &track_json(&k), &opts, "{}").unwrap();
+            assert_balanced(&r);
+            assert_eq!(r.summary.traction_limit_exceeded_steps, 0, "{what}");
+            assert!((r.summary.energy_wheel_traction_kwh - p.energy_wheel_traction_j / 3.6e6).abs() < 1e-9 * r.summary.energy_wheel_traction_kwh);
+        }
     }
 }
 

@@ -32,7 +32,10 @@
 //! ways, the better kept: squared speeds interpolated point by point (so the accelerations
 //! interpolate too), kept within what each step can reach; or spliced, the stretches between the
 //! points where the two drives' speeds cross taken from one or the other, cheapest seconds first
-//! (two drives that differ in structure mix badly point by point). A mix counts when its energy
+//! (two drives that differ in structure mix badly point by point). In either, a step where the two
+//! drives accelerate differently may switch inside, between its grid points, from one's
+//! acceleration to the other's, where that is cheaper (coasting, then braking as the other drive
+//! does, regenerates more through the chain than braking gently all the step). A mix counts when its energy
 //! is within 0.1 % of the least any drive of that time can need by the two drives' time prices (a
 //! drive optimal at price `lambda` with time `t` and energy `E` shows that none of time `T` needs
 //! less than `E + lambda (t - T)`); within 0.01 % it ends the search, else it is taken only where
@@ -49,7 +52,7 @@
 //! coasting and full traction or full braking ([`PARTIAL_LEVELS`]).
 
 use super::line::{Line, SectionGrid};
-use super::section::{step_time, Drive, Driver, SectionRun};
+use super::section::{step_time, Drive, Driver, SectionRun, Split};
 use crate::error::{Error, Result};
 use crate::numeric::bisect;
 use crate::simulate::Model;
@@ -333,19 +336,13 @@ pub struct Solution {
     pub lambda_w: f64,
 }
 
-/// The section driven through the speeds `v` at its grid points: each step's drive, the time and
-/// the objective's energy (`lambda`: the time price it was found with).
-fn trace(veh: &Vehicle, g: &SectionGrid, cost: StepCost, v: Vec<f64>, lambda: f64) -> Solution {
-    let n = g.steps();
+/// The section driven through the speeds `v` at its grid points, switching inside the steps of
+/// `split` ([`switch_in_steps`]): each step's drive, the time and the objective's energy
+/// (`lambda`: the time price it was found with).
+fn trace(veh: &Vehicle, g: &SectionGrid, cost: StepCost, v: Vec<f64>, mut split: Vec<Split>, lambda: f64) -> Solution {
     let f_tol = 1e-4 * veh.mass * G;
-    let mut run = SectionRun { drive: Vec::with_capacity(n), ..Default::default() };
-    let (mut t, mut e) = (0.0, 0.0);
-    for k in 0..n {
-        let (v0, v1) = (v[k], v[k + 1]);
-        let ds = g.s[k + 1] - g.s[k];
-        let dt = step_time(ds, v0, v1);
-        let (ek, f) = cost.energy(veh, g, k, v0, v1, ds, dt);
-        run.drive.push(if f > f_tol {
+    let class = |v0: f64, v1: f64, f: f64| {
+        if f > f_tol {
             if (v1 - v0).abs() <= 1e-9 * (1.0 + v0) {
                 Drive::Cruise
             } else {
@@ -355,13 +352,49 @@ fn trace(veh: &Vehicle, g: &SectionGrid, cost: StepCost, v: Vec<f64>, lambda: f6
             Drive::Brake
         } else {
             Drive::Coast
-        });
+        }
+    };
+    let mut run = SectionRun { drive: Vec::with_capacity(g.steps()), ..Default::default() };
+    let (mut t, mut e) = (0.0, 0.0);
+    let mut piece = |k: usize, ds: f64, v0: f64, v1: f64| {
+        let dt = step_time(ds, v0, v1);
+        let (ek, f) = cost.energy(veh, g, k, v0, v1, ds, dt);
         t += dt;
         e += ek;
+        class(v0, v1, f)
+    };
+    let mut next = 0;
+    for k in 0..g.steps() {
+        let (s0, s1) = (g.s[k], g.s[k + 1]);
+        match split.get_mut(next).filter(|x| x.k == k) {
+            Some(x) => {
+                x.before = piece(k, x.s - s0, v[k], x.v);
+                run.drive.push(piece(k, s1 - x.s, x.v, v[k + 1]));
+                next += 1;
+            }
+            None => run.drive.push(piece(k, s1 - s0, v[k], v[k + 1])),
+        }
     }
     run.v = v;
+    run.split = split;
     run.time_s = t;
     Solution { run, energy_j: e, lambda_w: lambda }
+}
+
+/// The parts of constant acceleration of a drive through the speeds `v` at the grid points with
+/// the switches inside steps `split` (in order of their steps): step, length (m), start and end
+/// speed (m/s).
+fn pieces<'a>(g: &'a SectionGrid, v: &'a [f64], split: &'a [Split]) -> impl Iterator<Item = (usize, f64, f64, f64)> + 'a {
+    let mut sp = split.iter().peekable();
+    (0..g.steps()).flat_map(move |k| {
+        let (s0, s1) = (g.s[k], g.s[k + 1]);
+        match sp.next_if(|x| x.k == k) {
+            Some(x) => [Some((k, x.s - s0, v[k], x.v)), Some((k, s1 - x.s, x.v, v[k + 1]))],
+            None => [Some((k, s1 - s0, v[k], v[k + 1])), None],
+        }
+        .into_iter()
+        .flatten()
+    })
 }
 
 /// The drive that goes for the speed `want(k)` at every grid point `k` after its first points
@@ -401,10 +434,65 @@ fn mixed_speed(a: f64, b: f64, theta: f64) -> f64 {
     ((1.0 - theta) * a * a + theta * b * b).sqrt()
 }
 
-/// Running time of the speeds `v` at the grid points, s.
-fn running_time(g: &SectionGrid, v: &[f64]) -> f64 {
-    (0..g.steps()).map(|k| step_time(g.s[k + 1] - g.s[k], v[k], v[k + 1])).sum()
+/// Running time of the speeds `v` at the grid points with the switches inside steps `split`, s.
+fn running_time(g: &SectionGrid, v: &[f64], split: &[Split]) -> f64 {
+    pieces(g, v, split).map(|(_, ds, v0, v1)| step_time(ds, v0, v1)).sum()
 }
+
+/// Where a mix of the drives `a` and `b` (speeds at the grid points) driven through the speeds `v`
+/// is cheaper at the time price `lambda` with a switch inside a step: one drive's acceleration (in
+/// squared speed per metre) for part of the step, then the other's, the switching point between
+/// the grid points placed so that the step ends at `v`'s speed. The chain's losses are not linear
+/// in the force: where one drive coasts through a step and the other brakes, the mix's gentle
+/// braking regenerates less than coasting and braking in turn, which is what moving the point
+/// where braking starts means. Each part stays within what the train reaches from its start (and
+/// under the step's limit and the all-out speeds); the drives before the switches are filled in
+/// by [`trace`].
+#[allow(clippy::too_many_arguments)] // a mix's drives and its grid
+fn switch_in_steps(driver: &Driver, g: &SectionGrid, u: &[f64], cost: StepCost, lambda: f64, v: &[f64], a: &[f64], b: &[f64]) -> Vec<Split> {
+    let veh = driver.veh;
+    let mut out = Vec::new();
+    for k in 0..g.steps() {
+        let ds = g.s[k + 1] - g.s[k];
+        let slope = |w: &[f64]| (w[k + 1] * w[k + 1] - w[k] * w[k]) / (2.0 * ds);
+        let (v0, v1) = (v[k], v[k + 1]);
+        let need = slope(v);
+        let (sa, sb) = (slope(a), slope(b));
+        if (sa - sb).abs() <= 1e-9 * (1.0 + need.abs()) {
+            continue;
+        }
+        let price = |v0: f64, v1: f64, len: f64| {
+            let dt = step_time(len, v0, v1);
+            cost.energy(veh, g, k, v0, v1, len, dt).0 + lambda * dt
+        };
+        let mut best = (price(v0, v1, ds), None);
+        for (first, second) in [(sa, sb), (sb, sa)] {
+            let x = (need - second) / (first - second);
+            if !(SWITCH_MIN..=1.0 - SWITCH_MIN).contains(&x) {
+                continue;
+            }
+            let len = x * ds;
+            let m2 = v0 * v0 + 2.0 * len * first;
+            let top = (u[k] * u[k] + x * (u[k + 1] * u[k + 1] - u[k] * u[k])).min(g.limit[k] * g.limit[k]);
+            if m2 <= STALL_MPS * STALL_MPS || m2 > top {
+                continue;
+            }
+            let m = m2.sqrt();
+            if !driver.can_drive(g, k, v0, m, len) || !driver.can_drive(g, k, m, v1, ds - len) {
+                continue;
+            }
+            let p = price(v0, m, len) + price(m, v1, ds - len);
+            if p < best.0 {
+                best = (p, Some(Split { k, s: g.s[k] + len, v: m, before: Drive::Coast }));
+            }
+        }
+        out.extend(best.1);
+    }
+    out
+}
+
+/// The least part of a step that either drive of a switch inside it takes ([`switch_in_steps`]).
+const SWITCH_MIN: f64 = 1e-3;
 
 impl<'a> Dp<'a> {
     /// States between `lo[k]` and `hi[k]` (both included) every `dv`.
@@ -670,7 +758,7 @@ impl<'a> Dp<'a> {
             }
             v.push(best.1);
         }
-        Ok(trace(self.driver.veh, g, self.cost, v, lambda))
+        Ok(trace(self.driver.veh, g, self.cost, v, Vec::new(), lambda))
     }
 
     fn solve(&mut self, lambda: f64) -> Result<Solution> {
@@ -1057,7 +1145,7 @@ fn capped_early(driver: &Driver, c: &Case, cost: StepCost, early: &Solution, tar
     starts.into_iter().find_map(|(from, own)| {
         let top = v[from..].iter().copied().fold(0.0, f64::max);
         // time error under a cap; a cap too low to get through counts as late
-        let err = |cap: f64| clip(driver, g, u, v, cap, from, |k| !own || pulls(k)).map(|w| (running_time(g, &w) - target, w));
+        let err = |cap: f64| clip(driver, g, u, v, cap, from, |k| !own || pulls(k)).map(|w| (running_time(g, &w, &[]) - target, w));
         let (mut lo, mut hi) = (0.0, top);
         let mut found = None;
         for _ in 0..60 {
@@ -1074,7 +1162,7 @@ fn capped_early(driver: &Driver, c: &Case, cost: StepCost, early: &Solution, tar
                 break;
             }
         }
-        let sol = trace(driver.veh, g, cost, found?, early.lambda_w);
+        let sol = trace(driver.veh, g, cost, found?, Vec::new(), early.lambda_w);
         let bound = early.energy_j + early.lambda_w * (early.run.time_s - sol.run.time_s);
         as_good(sol.energy_j, bound, early.energy_j).then_some(sol)
     })
@@ -1228,10 +1316,10 @@ fn mix_to_time(driver: &Driver, cases: &[Case], cost: StepCost, fit: &Fit<Vec<So
     // the time price between the sides' as the time lies between theirs
     let f = if ta > tb { ((ta - target) / (ta - tb)).clamp(0.0, 1.0) } else { 0.5 };
     let lambda = (1.0 - f) * la + f * lb;
-    let sols = [splice_to_time(driver, cases, cost, a, b, target, tol), blend_to_time(driver, cases, a, b, target, tol)]
+    let sols = [splice_to_time(driver, cases, cost, lambda, a, b, target, tol), blend_to_time(driver, cases, cost, lambda, a, b, target, tol)]
         .into_iter()
         .flatten()
-        .map(|v| cases.iter().zip(v).map(|(c, v)| trace(driver.veh, c.grid, cost, v, lambda)).collect::<Vec<Solution>>())
+        .map(|v| cases.iter().zip(v).map(|(c, (v, split))| trace(driver.veh, c.grid, cost, v, split, lambda)).collect::<Vec<Solution>>())
         .min_by(|x, y| total(x).1.total_cmp(&total(y).1))?;
     let (t, e) = total(&sols);
     let bound = (ea + la * (ta - t)).max(eb + lb * (tb - t));
@@ -1239,10 +1327,22 @@ fn mix_to_time(driver: &Driver, cases: &[Case], cost: StepCost, fit: &Fit<Vec<So
     as_good(e, bound, scale).then(|| (within(e, bound, scale, MIX_TIGHT), sols))
 }
 
+/// A mix of two drives of a section: its speeds at the grid points and the switches inside steps.
+type Path = (Vec<f64>, Vec<Split>);
+
+/// The mix `v` of the drives `a` and `b` of section `c` with its switches inside steps
+/// ([`switch_in_steps`]).
+fn switched(driver: &Driver, c: &Case, cost: StepCost, lambda: f64, v: Vec<f64>, a: &Solution, b: &Solution) -> Path {
+    let split = switch_in_steps(driver, c.grid, &c.all_out.v, cost, lambda, &v, &a.run.v, &b.run.v);
+    (v, split)
+}
+
 /// The sections' speeds mixed between the late drives `a` and the early ones `b`: squared speeds
 /// interpolated point by point (one `theta` for all, so that the accelerations interpolate too),
-/// kept within reach ([`blend`]), to the total time `target` within `tol`.
-fn blend_to_time(driver: &Driver, cases: &[Case], a: &[Solution], b: &[Solution], target: f64, tol: f64) -> Option<Vec<Vec<f64>>> {
+/// kept within reach ([`blend`]), switching inside steps where that is cheaper at the time price
+/// `lambda` ([`switch_in_steps`]), to the total time `target` within `tol`.
+#[allow(clippy::too_many_arguments)] // the two sides, their price and the target
+fn blend_to_time(driver: &Driver, cases: &[Case], cost: StepCost, lambda: f64, a: &[Solution], b: &[Solution], target: f64, tol: f64) -> Option<Vec<Path>> {
     // the time of the plain mix (squared speeds mixed, not yet kept within reach)
     let plain = |theta: f64| -> f64 {
         cases
@@ -1260,7 +1360,8 @@ fn blend_to_time(driver: &Driver, cases: &[Case], a: &[Solution], b: &[Solution]
             })
             .sum()
     };
-    // theta for the target less what keeping the steps within reach adds, a few times over
+    // theta for the target less what keeping the steps within reach and the switches add, a few
+    // times over
     let mut offset = 0.0;
     for _ in 0..4 {
         let want = target - offset;
@@ -1273,9 +1374,12 @@ fn blend_to_time(driver: &Driver, cases: &[Case], a: &[Solution], b: &[Solution]
             theta = x;
             Ok::<_, std::convert::Infallible>(plain(x) - want)
         });
-        let v: Vec<Vec<f64>> =
-            cases.iter().zip(a.iter().zip(b)).map(|(c, (sa, sb))| blend(driver, c.grid, &c.all_out.v, &sa.run.v, &sb.run.v, theta)).collect::<Option<_>>()?;
-        let t: f64 = cases.iter().zip(&v).map(|(c, v)| running_time(c.grid, v)).sum();
+        let v: Vec<Path> = cases
+            .iter()
+            .zip(a.iter().zip(b))
+            .map(|(c, (sa, sb))| blend(driver, c.grid, &c.all_out.v, &sa.run.v, &sb.run.v, theta).map(|v| switched(driver, c, cost, lambda, v, sa, sb)))
+            .collect::<Option<_>>()?;
+        let t: f64 = cases.iter().zip(&v).map(|(c, (v, split))| running_time(c.grid, v, split)).sum();
         if (t - target).abs() <= tol {
             return Some(v);
         }
@@ -1298,11 +1402,13 @@ struct Stretch {
 /// The sections' speeds spliced from the late drives `a` and the early ones `b` to the total time
 /// `target` within `tol`: the stretches between the points where their speeds cross
 /// ([`Stretch`]) taken from one drive or the other, those that buy time cheapest (the least
-/// energy per second) from the early one, and the last of them mixed in squared speed. Two drives
+/// energy per second) from the early one, and the last of them mixed in squared speed, switching
+/// inside steps where that is cheaper at the time price `lambda` ([`switch_in_steps`]). Two drives
 /// of one time price that differ in structure (a climb taken at speed or not) mix badly point by
 /// point; spliced, they lie close to the straight line between them in time and energy, which is
 /// the least energy at the times between them where both are optimal.
-fn splice_to_time(driver: &Driver, cases: &[Case], cost: StepCost, a: &[Solution], b: &[Solution], target: f64, tol: f64) -> Option<Vec<Vec<f64>>> {
+#[allow(clippy::too_many_arguments)] // the two sides, their price and the target
+fn splice_to_time(driver: &Driver, cases: &[Case], cost: StepCost, lambda: f64, a: &[Solution], b: &[Solution], target: f64, tol: f64) -> Option<Vec<Path>> {
     let veh = driver.veh;
     // time and energy of the steps `from..to` of case `i` through the speeds `v(k)`
     let local = |i: usize, from: usize, to: usize, v: &dyn Fn(usize) -> f64| -> (f64, f64) {
@@ -1364,8 +1470,8 @@ fn splice_to_time(driver: &Driver, cases: &[Case], cost: StepCost, a: &[Solution
     if t_zero < target - tol {
         return None;
     }
-    // the time wanted of the stretches' sum, corrected by what keeping the steps within reach and
-    // the stretches' shared steps add, a few times over
+    // the time wanted of the stretches' sum, corrected by what keeping the steps within reach, the
+    // steps two stretches share and the switches inside steps add, a few times over
     let at_zero: Vec<f64> = stretches.iter().map(|s| if taken_at_zero(s) { 1.0 } else { 0.0 }).collect();
     let mut want = target;
     for _ in 0..4 {
@@ -1407,9 +1513,13 @@ fn splice_to_time(driver: &Driver, cases: &[Case], cost: StepCost, a: &[Solution
                 }
             }
         }
-        let v: Vec<Vec<f64>> =
-            cases.iter().zip(&wanted).map(|(c, w)| follow(driver, c.grid, &c.all_out.v, &[0.0], |k| w[k], |_| true)).collect::<Option<_>>()?;
-        let t: f64 = cases.iter().zip(&v).map(|(c, v)| running_time(c.grid, v)).sum();
+        let v: Vec<Path> = cases
+            .iter()
+            .zip(&wanted)
+            .zip(a.iter().zip(b))
+            .map(|((c, w), (sa, sb))| follow(driver, c.grid, &c.all_out.v, &[0.0], |k| w[k], |_| true).map(|v| switched(driver, c, cost, lambda, v, sa, sb)))
+            .collect::<Option<_>>()?;
+        let t: f64 = cases.iter().zip(&v).map(|(c, (v, split))| running_time(c.grid, v, split)).sum();
         if (t - target).abs() <= tol {
             return Some(v);
         }

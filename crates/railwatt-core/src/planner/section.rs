@@ -164,6 +164,20 @@ impl Driver<'_> {
         Self::mean_speed_step(va, len, |v| -self.decel(g, k, v))
     }
 
+    /// Whether `len` metres of step `k` from `va` to `vb` at constant acceleration are within what
+    /// the train can do: that acceleration, at the mean speed, between full braking (or coasting,
+    /// where that slows more) and full traction (coasting on a neutral section), as
+    /// [`Self::brake_step`] and [`Self::traction_step`] count them.
+    #[inline]
+    pub fn can_drive(&self, g: &SectionGrid, k: usize, va: f64, vb: f64, len: f64) -> bool {
+        let a = (vb * vb - va * va) / (2.0 * len);
+        let vm = 0.5 * (va + vb);
+        let coast = self.coast(g, k, vm);
+        let highest = if g.neutral[k] { coast } else { self.accel(g, k, vm) };
+        let eps = 1e-9 * (1.0 + a.abs());
+        a >= (-self.decel(g, k, vm)).min(coast) - eps && a <= highest + eps
+    }
+
     /// Where on the section the brakes cannot hold the train at a standstill (a descent steeper
     /// than `max_brake_force_kn` allows): the first such step, and the force it needs, N.
     pub fn brakes_fail(&self, g: &SectionGrid) -> Option<(usize, f64)> {
