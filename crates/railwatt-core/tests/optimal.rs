@@ -137,6 +137,31 @@ fn matches_the_reference_on_a_graded_track() {
     against_reference("regional_emu_15kv", &k, "graded 4 km");
 }
 
+/// A climb into the stop (a family section: 46 km/h for 4.4 km down 13 and 33 per mille, then
+/// 2.5 km up 12 per mille): the train coasts up and brakes late, from a low speed. A step of
+/// constant deceleration from point to point brakes the last few metres too gently (at 5 m, a
+/// second late); with the steps halved toward the stop the plan on the planner's grid and on the
+/// grid halved in space and speed agree within the 0.05 % (without: 0.11 %).
+#[test]
+fn a_climb_into_the_stop_converges_under_refinement() {
+    let veh = Vehicle::from_spec(&train("regional_emu_15kv").vehicle);
+    let rows = [("A", 0.0, 46.0, 0.0), ("", 1.291, 46.0, -17.4), ("", 4.36, 156.0, -118.4), ("B", 6.849, 156.0, -87.8)];
+    let all_out = plan(&veh, &single_stop(&rows, 1e5), &PlanOptions { mode: Mode::AllOut, ..Default::default() }).unwrap().sections[0].achieved_s;
+    let k = single_stop(&rows, (all_out * 1.33).round());
+    let run = |step: f64, dv: f64| {
+        let p = plan(&veh, &k, &PlanOptions { mode: Mode::EnergyOptimal, max_step_m: step, speed_step_mps: dv, ..Default::default() }).unwrap();
+        let s = &p.sections[0];
+        assert!((s.achieved_s - s.scheduled_s).abs() <= 0.05 + 1e-9, "steps {step} m: {} s for {} s", s.achieved_s, s.scheduled_s);
+        (p.energy_wheel_traction_j, s.achieved_s, s.time_price_kw.unwrap() * 1e3)
+    };
+    let (e, t, _) = run(5.0, 0.05);
+    let (eh, th, lh) = run(2.5, 0.025);
+    // at equal running time, with the halved grid's time price
+    let gap = e / (eh + lh * (th - t)) - 1.0;
+    println!("climb into the stop, margin 33 %: grid vs halving {:+.4} %", 100.0 * gap);
+    assert!(gap.abs() <= 5e-4, "grid {e} J in {t} s, halved {eh} J in {th} s");
+}
+
 #[test]
 fn keeps_the_time_where_it_jumps_with_the_time_price() {
     // the running time jumps by seconds as the time price changes (near-equivalent ways up the

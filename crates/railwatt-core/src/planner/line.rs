@@ -92,6 +92,14 @@ pub struct SectionGrid {
     pub f_static: Vec<f64>,
 }
 
+/// The shortest step of a grid, at the stop, m. Before the stop the train brakes at the service
+/// brake along its braking curve, which a step of constant deceleration follows only from point to
+/// point: braking that starts within a step is late (braking that starts earlier and gently is
+/// slow). At the stop, where the train is slowest, a 5 m step lost about a second, enough to move
+/// an energy-optimal plan by a tenth of a percent; steps halved toward the stop give the braking
+/// points where it needs them, at a few points' cost.
+const STOP_STEP_M: f64 = 0.01;
+
 impl SectionGrid {
     pub fn new(line: &Line, veh: &Vehicle, a: f64, b: f64, max_step: f64) -> SectionGrid {
         // breakpoints: segment starts, and where the tail clears a lower limit
@@ -116,6 +124,14 @@ impl SectionGrid {
                 s.push(if i == n { w[1] } else { w[0] + (w[1] - w[0]) * i as f64 / n as f64 });
             }
         }
+        // the last step halved toward the stop, again and again down to STOP_STEP_M
+        let end = s.pop().unwrap_or(b);
+        let mut x = end - s.last().copied().unwrap_or(a);
+        while x > 2.0 * STOP_STEP_M {
+            x *= 0.5;
+            s.push(end - x);
+        }
+        s.push(end);
         let steps = s.len() - 1;
         let mut g = SectionGrid {
             s,
