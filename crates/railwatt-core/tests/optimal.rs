@@ -442,12 +442,11 @@ fn the_pantograph_objective_matches_the_reference_on_its_grid_and_the_halved_one
         let all_out = plan(&veh, &single_stop(rows, 1e5), &PlanOptions { mode: Mode::AllOut, ..Default::default() }).unwrap().sections[0].achieved_s;
         single_stop(rows, (all_out * (1.0 + margin)).round())
     };
-    // the gap allowed: the 0.1 %; the metro's section is at 0.10-0.12 % on the planner's
-    // grid (where the halved grid is at -0.004 %)
+    // the gap allowed: the 0.1 %
     for (tn, what, k, gap) in [
         ("regional_emu_15kv", "flat 3 km", regional(&[("A", 0.0, 140.0, 0.0), ("B", 3.0, 140.0, 0.0)], 0.25), 1e-3),
         ("regional_emu_15kv", "+10 / 0 / -15 per mille", regional(&graded, 0.2), 1e-3),
-        ("metro_750v", "Yizhuang section 1", yizhuang_first_section(), 1.5e-3),
+        ("metro_750v", "Yizhuang section 1", yizhuang_first_section(), 1e-3),
     ] {
         let t = train(tn);
         let g = common::topology(t.topology.as_deref().unwrap());

@@ -239,11 +239,13 @@ fn same_step(g: &SectionGrid, a: usize, b: usize) -> bool {
 /// states cannot give is not as good as alternating between two they can; and the finer the steps,
 /// the fewer forces the states give (a step of `ds` metres from `v` to the next state needs
 /// `v dv / ds` of acceleration): without these levels the energy rose as the grid was refined.
-/// Ten lie on every other force line of the chain's table ([`MAP_NX`]: linear between its lines).
-/// With them the tests' regional sections come within 0.03 % of the reference on the planner's
-/// grid and on its halving (four levels for traction only: up to 0.15 %), the metro's within
-/// 0.1 %; twenty, on every line, gave 0.003-0.13 % less at twice the cost.
-const PARTIAL_LEVELS: usize = (MAP_NX - 1) / 4;
+/// Twenty lie on every force line of the chain's table ([`MAP_NX`]: linear between its lines), so
+/// that between two levels the losses are linear in the force as the table has them. With them
+/// the tests' sections come within 0.01 % of the reference on the planner's grid and on its
+/// halving, but the metro's halving (0.07 % below: its grid converges slowly); with ten, on every
+/// other line, the metro's section was 0.12 % above the reference on the planner's grid (four for
+/// traction only: the regional sections up to 0.15 %), in 0.5-0.8 of the time.
+const PARTIAL_LEVELS: usize = (MAP_NX - 1) / 2;
 
 /// The least speed that counts as moving where a standstill would be a dead end, m/s.
 const STALL_MPS: f64 = 1e-6;
