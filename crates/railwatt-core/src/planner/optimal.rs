@@ -26,25 +26,25 @@
 //! traction, coasting, full braking) is computed once for a run of equal steps.
 //!
 //! The exact running time: the time falls with `lambda` in small jumps (the drives of a discrete
-//! grid), and at some sections in large ones (two near-equivalent drives, such as taking a climb
-//! at speed or not). Once the fit holds drives on either side of the target no more than two
-//! seconds apart, or at the jump, it mixes them to the target time within the tolerance, in two
-//! ways, the better kept: squared speeds interpolated point by point (so the accelerations
-//! interpolate too), kept within what each step can reach; or spliced, the stretches between the
-//! points where the two drives' speeds cross taken from one or the other, cheapest seconds first
-//! (two drives that differ in structure mix badly point by point). In either, a step where the two
-//! drives accelerate differently may switch inside, between its grid points, from one's
-//! acceleration to the other's, where that is cheaper (coasting, then braking as the other drive
-//! does, regenerates more through the chain than braking gently all the step). A mix counts when its energy
-//! is within 0.1 % of the least any drive of that time can need by the two drives' time prices (a
-//! drive optimal at price `lambda` with time `t` and energy `E` shows that none of time `T` needs
-//! less than `E + lambda (t - T)`); within 0.01 % it ends the search, else it is taken only where
-//! no drive of the search keeps the time. A drive that comes early at every price (free braking on
-//! steep descents) is recognised by its time, unchanged over three steps of the price, solved once
-//! more at the least price (where it is the least energy of all, the bound of every slower drive;
-//! where it is late there after all, the search goes on between), and held under a speed cap
-//! instead, braking alone where it had no traction; failing that, a speed-capped DP, searched in
-//! a band around the early drive under the cap (re-centred where it binds, the full range last).
+//! grid), and at some sections in large ones (two near-equivalent drives, such as taking a climb at
+//! speed or not). Once the fit holds drives on either side of the target no more than two seconds
+//! apart, or at the jump, it mixes them to the target time within the tolerance, in two ways, the
+//! better kept: squared speeds interpolated point by point (so the accelerations interpolate too),
+//! kept within what each step can reach; or spliced, the stretches between the points where the two
+//! drives' speeds cross taken from one or the other, cheapest seconds first (two drives that differ
+//! in structure mix badly point by point). In either, a step where the two drives accelerate
+//! differently may switch inside, between its grid points, from one's acceleration to the other's,
+//! where that is cheaper (coasting, then braking as the other drive does, regenerates more through
+//! the chain than braking gently all the step). A mix counts when its energy is within 0.1 % of the
+//! least any drive of that time can need by the two drives' time prices (a drive optimal at price
+//! `lambda` with time `t` and energy `E` shows that none of time `T` needs less than
+//! `E + lambda (t - T)`); within 0.01 % it ends the search, else it is taken only where no drive of
+//! the search keeps the time. A drive that comes early at every price (free braking on steep descents) is
+//! recognised by its time, unchanged over three steps of the price, solved once more at the least
+//! price (where it is the least energy of all, the bound of every slower drive; where it is late
+//! there after all, the search goes on between), and held under a speed cap instead, braking alone
+//! where it had no traction; failing that, a speed-capped DP, searched in a band around the early
+//! drive under the cap (re-centred where it binds, the full range last).
 //!
 //! Objectives: traction energy at the wheel (regeneration not credited, as other tools count it),
 //! or net energy at the pantograph through the train's chain ([`PantographMap`]). The chain's
