@@ -1308,8 +1308,9 @@ fn as_good(e: f64, bound: f64, scale: f64) -> bool {
 /// `target` within `tol`, where the mix is as good as the optimum: no more than [`MIX_SLACK`]
 /// above the lower bound that the sides' time prices give at the target (a drive optimal at price
 /// `lambda` with time `t` and energy `E` shows that no drive of time `T` needs less than
-/// `E + lambda (t - T)`). Of the two mixes, [`splice_to_time`] and [`blend_to_time`], the one of
-/// less energy.
+/// `E + lambda (t - T)`). Of the two mixes, [`splice_to_time`] and [`blend_to_time`], the one
+/// closest to the bound; first without switches inside steps, then, where neither is tight
+/// ([`MIX_TIGHT`]), with them ([`switch_in_steps`]: a pass over the section's steps per mix).
 fn mix_to_time(driver: &Driver, cases: &[Case], cost: StepCost, fit: &Fit<Vec<Solution>>, target: f64, tol: f64) -> Option<(bool, Vec<Solution>)> {
     let (_, la, a) = fit.late.as_ref()?;
     let (_, lb, b) = fit.early.as_ref()?;
@@ -1318,33 +1319,60 @@ fn mix_to_time(driver: &Driver, cases: &[Case], cost: StepCost, fit: &Fit<Vec<So
     // the time price between the sides' as the time lies between theirs
     let f = if ta > tb { ((ta - target) / (ta - tb)).clamp(0.0, 1.0) } else { 0.5 };
     let lambda = (1.0 - f) * la + f * lb;
-    let sols = [splice_to_time(driver, cases, cost, lambda, a, b, target, tol), blend_to_time(driver, cases, cost, lambda, a, b, target, tol)]
-        .into_iter()
-        .flatten()
-        .map(|v| cases.iter().zip(v).map(|(c, (v, split))| trace(driver.veh, c.grid, cost, v, split, lambda)).collect::<Vec<Solution>>())
-        .min_by(|x, y| total(x).1.total_cmp(&total(y).1))?;
-    let (t, e) = total(&sols);
-    let bound = (ea + la * (ta - t)).max(eb + lb * (tb - t));
     let scale = ea.abs().max(eb.abs());
-    as_good(e, bound, scale).then(|| (within(e, bound, scale, MIX_TIGHT), sols))
+    // a mix's energy and the bound at its time
+    let judged = |s: &[Solution]| {
+        let (t, e) = total(s);
+        (e, (ea + la * (ta - t)).max(eb + lb * (tb - t)))
+    };
+    let above = |s: &Vec<Solution>| {
+        let (e, bound) = judged(s);
+        e - bound
+    };
+    let tight = |s: &[Solution]| {
+        let (e, bound) = judged(s);
+        within(e, bound, scale, MIX_TIGHT)
+    };
+    let closest = |mixes: [Option<Vec<Solution>>; 2]| mixes.into_iter().flatten().min_by(|x, y| above(x).total_cmp(&above(y)));
+    let mixed = |switch: Option<f64>| {
+        closest(
+            [splice_to_time(driver, cases, cost, switch, a, b, target, tol), blend_to_time(driver, cases, cost, switch, a, b, target, tol)]
+                .map(|m| m.map(|v| cases.iter().zip(v).map(|(c, (v, split))| trace(driver.veh, c.grid, cost, v, split, lambda)).collect())),
+        )
+    };
+    let sols = match mixed(None) {
+        Some(s) if tight(&s) => s,
+        plain => closest([plain, mixed(Some(lambda))])?,
+    };
+    let (e, bound) = judged(&sols);
+    as_good(e, bound, scale).then(|| (tight(&sols), sols))
 }
 
 /// A mix of two drives of a section: its speeds at the grid points and the switches inside steps.
 type Path = (Vec<f64>, Vec<Split>);
 
-/// The mix `v` of the drives `a` and `b` of section `c` with its switches inside steps
-/// ([`switch_in_steps`]).
-fn switched(driver: &Driver, c: &Case, cost: StepCost, lambda: f64, v: Vec<f64>, a: &Solution, b: &Solution) -> Path {
-    let split = switch_in_steps(driver, c.grid, &c.all_out.v, cost, lambda, &v, &a.run.v, &b.run.v);
+/// The mix `v` of the drives `a` and `b` of section `c` with its switches inside steps at the time
+/// price `switch` ([`switch_in_steps`]; none without a price).
+fn switched(driver: &Driver, c: &Case, cost: StepCost, switch: Option<f64>, v: Vec<f64>, a: &Solution, b: &Solution) -> Path {
+    let split = switch.map_or_else(Vec::new, |lambda| switch_in_steps(driver, c.grid, &c.all_out.v, cost, lambda, &v, &a.run.v, &b.run.v));
     (v, split)
 }
 
 /// The sections' speeds mixed between the late drives `a` and the early ones `b`: squared speeds
 /// interpolated point by point (one `theta` for all, so that the accelerations interpolate too),
 /// kept within reach ([`blend`]), switching inside steps where that is cheaper at the time price
-/// `lambda` ([`switch_in_steps`]), to the total time `target` within `tol`.
+/// `switch` ([`switch_in_steps`]), to the total time `target` within `tol`.
 #[allow(clippy::too_many_arguments)] // the two sides, their price and the target
-fn blend_to_time(driver: &Driver, cases: &[Case], cost: StepCost, lambda: f64, a: &[Solution], b: &[Solution], target: f64, tol: f64) -> Option<Vec<Path>> {
+fn blend_to_time(
+    driver: &Driver,
+    cases: &[Case],
+    cost: StepCost,
+    switch: Option<f64>,
+    a: &[Solution],
+    b: &[Solution],
+    target: f64,
+    tol: f64,
+) -> Option<Vec<Path>> {
     // the time of the plain mix (squared speeds mixed, not yet kept within reach)
     let plain = |theta: f64| -> f64 {
         cases
@@ -1379,7 +1407,7 @@ fn blend_to_time(driver: &Driver, cases: &[Case], cost: StepCost, lambda: f64, a
         let v: Vec<Path> = cases
             .iter()
             .zip(a.iter().zip(b))
-            .map(|(c, (sa, sb))| blend(driver, c.grid, &c.all_out.v, &sa.run.v, &sb.run.v, theta).map(|v| switched(driver, c, cost, lambda, v, sa, sb)))
+            .map(|(c, (sa, sb))| blend(driver, c.grid, &c.all_out.v, &sa.run.v, &sb.run.v, theta).map(|v| switched(driver, c, cost, switch, v, sa, sb)))
             .collect::<Option<_>>()?;
         let t: f64 = cases.iter().zip(&v).map(|(c, (v, split))| running_time(c.grid, v, split)).sum();
         if (t - target).abs() <= tol {
@@ -1405,12 +1433,21 @@ struct Stretch {
 /// `target` within `tol`: the stretches between the points where their speeds cross
 /// ([`Stretch`]) taken from one drive or the other, those that buy time cheapest (the least
 /// energy per second) from the early one, and the last of them mixed in squared speed, switching
-/// inside steps where that is cheaper at the time price `lambda` ([`switch_in_steps`]). Two drives
+/// inside steps where that is cheaper at the time price `switch` ([`switch_in_steps`]). Two drives
 /// of one time price that differ in structure (a climb taken at speed or not) mix badly point by
 /// point; spliced, they lie close to the straight line between them in time and energy, which is
 /// the least energy at the times between them where both are optimal.
 #[allow(clippy::too_many_arguments)] // the two sides, their price and the target
-fn splice_to_time(driver: &Driver, cases: &[Case], cost: StepCost, lambda: f64, a: &[Solution], b: &[Solution], target: f64, tol: f64) -> Option<Vec<Path>> {
+fn splice_to_time(
+    driver: &Driver,
+    cases: &[Case],
+    cost: StepCost,
+    switch: Option<f64>,
+    a: &[Solution],
+    b: &[Solution],
+    target: f64,
+    tol: f64,
+) -> Option<Vec<Path>> {
     let veh = driver.veh;
     // time and energy of the steps `from..to` of case `i` through the speeds `v(k)`
     let local = |i: usize, from: usize, to: usize, v: &dyn Fn(usize) -> f64| -> (f64, f64) {
@@ -1519,7 +1556,7 @@ fn splice_to_time(driver: &Driver, cases: &[Case], cost: StepCost, lambda: f64, 
             .iter()
             .zip(&wanted)
             .zip(a.iter().zip(b))
-            .map(|((c, w), (sa, sb))| follow(driver, c.grid, &c.all_out.v, &[0.0], |k| w[k], |_| true).map(|v| switched(driver, c, cost, lambda, v, sa, sb)))
+            .map(|((c, w), (sa, sb))| follow(driver, c.grid, &c.all_out.v, &[0.0], |k| w[k], |_| true).map(|v| switched(driver, c, cost, switch, v, sa, sb)))
             .collect::<Option<_>>()?;
         let t: f64 = cases.iter().zip(&v).map(|(c, (v, split))| running_time(c.grid, v, split)).sum();
         if (t - target).abs() <= tol {
