@@ -244,7 +244,7 @@ fn same_step(g: &SectionGrid, a: usize, b: usize) -> bool {
 /// the tests' sections come within 0.01 % of the reference on the planner's grid and on its
 /// halving, but the metro's halving (0.07 % below: its grid converges slowly); with ten, on every
 /// other line, the metro's section was 0.12 % above the reference on the planner's grid (four for
-/// traction only: the regional sections up to 0.15 %), in 0.5-0.8 of the time.
+/// traction only: the regional sections up to 0.15 %), in 0.45-0.9 of the time.
 const PARTIAL_LEVELS: usize = (MAP_NX - 1) / 2;
 
 /// The least speed that counts as moving where a standstill would be a dead end, m/s.
