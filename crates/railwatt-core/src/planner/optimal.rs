@@ -28,18 +28,19 @@
 //! The exact running time: the time falls with `lambda` in small jumps (the drives of a discrete
 //! grid), and at some sections in large ones (two near-equivalent drives, such as taking a climb at
 //! speed or not). Once the fit holds drives on either side of the target no more than two seconds
-//! apart, or at the jump, it mixes them to the target time within the tolerance, in two ways, the
-//! better kept: squared speeds interpolated point by point (so the accelerations interpolate too),
-//! kept within what each step can reach; or spliced, the stretches between the points where the two
-//! drives' speeds cross taken from one or the other, cheapest seconds first (two drives that differ
-//! in structure mix badly point by point). In either, a step where the two drives accelerate
-//! differently may switch inside, between its grid points, from one's acceleration to the other's,
-//! where that is cheaper (coasting, then braking as the other drive does, regenerates more through
-//! the chain than braking gently all the step). A mix counts when its energy is within 0.1 % of the
-//! least any drive of that time can need by the two drives' time prices (a drive optimal at price
-//! `lambda` with time `t` and energy `E` shows that none of time `T` needs less than
-//! `E + lambda (t - T)`); within 0.01 % it ends the search, else it is taken only where no drive of
-//! the search keeps the time. A drive that comes early at every price (free braking on steep descents) is
+//! apart, or at the jump (their prices within 0.1 % of each other, or the search done), it mixes
+//! them to the target time within the tolerance, in two ways, the better kept: squared speeds
+//! interpolated point by point (so the accelerations interpolate too), kept within what each step
+//! can reach; or spliced, the stretches between the points where the two drives' speeds cross taken
+//! from one or the other, cheapest seconds first (two drives that differ in structure mix badly
+//! point by point). In either, a step where the two drives accelerate differently may switch
+//! inside, between its grid points, from one's acceleration to the other's, where that is cheaper
+//! (coasting, then braking as the other drive does, regenerates more through the chain than braking
+//! gently all the step). A mix counts when its energy is within 0.1 % of the least any drive of
+//! that time can need by the two drives' time prices (a drive optimal at price `lambda` with time
+//! `t` and energy `E` shows that none of time `T` needs less than `E + lambda (t - T)`); within
+//! 0.01 %, or at the jump, it ends the search, else it is taken only where no drive of the search
+//! keeps the time. A drive that comes early at every price (free braking on steep descents) is
 //! recognised by its time, unchanged over three steps of the price, solved once more at the least
 //! price (where it is the least energy of all, the bound of every slower drive; where it is late
 //! there after all, the search goes on between), and held under a speed cap instead, braking alone
@@ -780,22 +781,31 @@ struct Fit<S> {
 }
 
 impl<S> Fit<S> {
-    /// Keeps an evaluation where it is the closest on its side, or, with `tighten`, an early one
-    /// as close at a lower price (which bounds the energy of slower drives more tightly: see
-    /// [`mix_to_time`]); whether it is kept.
-    fn keep(&mut self, err: f64, lambda: f64, s: S, tighten: bool) -> bool {
-        let tighten = tighten && err <= 0.0;
-        let side = if err > 0.0 { &mut self.late } else { &mut self.early };
-        let closer = side.as_ref().is_none_or(|x| err.abs() < x.0.abs() || (tighten && err.abs() <= x.0.abs() + 1e-9 && lambda < x.1));
-        if closer {
+    /// Keeps an evaluation where it is the closest on its side, or as close at a price nearer the
+    /// other side's (the same drive, optimal at both prices: nearer the jump of the time between
+    /// the sides, it locates the jump and bounds the energy of the drives between more tightly,
+    /// see [`mix_to_time`]); whether it is kept.
+    fn keep(&mut self, err: f64, lambda: f64, s: S) -> bool {
+        let late = err > 0.0;
+        let side = if late { &mut self.late } else { &mut self.early };
+        let nearer = |x: f64| if late { lambda > x } else { lambda < x };
+        let kept = side.as_ref().is_none_or(|x| err.abs() < x.0.abs() || (err.abs() <= x.0.abs() + 1e-9 && nearer(x.1)));
+        if kept {
             *side = Some((err, lambda, s));
         }
-        closer
+        kept
     }
 
     /// The time errors of the two sides, where both are known.
     fn bracket(&self) -> Option<(f64, f64)> {
         Some((self.late.as_ref()?.0, self.early.as_ref()?.0))
+    }
+
+    /// Whether the two sides' time prices are no more than [`JUMP_PRICE`] apart: the time jumps
+    /// over the target between them, and prices between give one of the two drives again.
+    fn at_jump(&self) -> bool {
+        let (Some(l), Some(e)) = (&self.late, &self.early) else { return false };
+        (l.1 / e.1).ln().abs() <= JUMP_PRICE
     }
 
     /// The evaluation closest to the target: (time error, `lambda`, result).
@@ -826,20 +836,24 @@ fn fit_lambda<S>(
     let (lambda_min, lambda_max) = (1e-3, 1e13);
     let (x_min, x_max) = (f64::ln(lambda_min), f64::ln(lambda_max));
     let mut fit = Fit { late: None, early: None, mixed: None };
-    // the time error at `x`, or 0 (a hit) once the search may end; `tighten`: see `Fit::keep`
-    let mut try_x = |x: f64, fit: &mut Fit<S>, tighten: bool| -> Result<f64> {
+    // the time error at `x`, or 0 (a hit) once the search may end
+    let mut try_x = |x: f64, fit: &mut Fit<S>| -> Result<f64> {
         let (t, s) = eval(x.exp())?;
         let g = t - target;
-        let closer = fit.keep(g, x.exp(), s, tighten);
-        if closer && g.abs() > tol && fit.bracket().is_some_and(|(l, e)| l - e <= span) {
+        let kept = fit.keep(g, x.exp(), s);
+        // sides close in time, or at a jump of the time (however far apart), are mixed
+        let at_jump = span >= 0.0 && fit.at_jump();
+        if kept && g.abs() > tol && fit.bracket().is_some_and(|(l, e)| l - e <= span || at_jump) {
             if let Some(m) = mix(fit) {
                 fit.mixed = Some(m);
             }
         }
-        Ok(if g.abs() <= tol || fit.mixed.as_ref().is_some_and(|m| m.0) { 0.0 } else { g })
+        // a tight mix ends the search, and so does any mix at a jump
+        let mixed = fit.mixed.as_ref().is_some_and(|m| m.0 || at_jump);
+        Ok(if g.abs() <= tol || mixed { 0.0 } else { g })
     };
     let x0 = start.clamp(lambda_min, lambda_max).ln();
-    let g0 = try_x(x0, &mut fit, false)?;
+    let g0 = try_x(x0, &mut fit)?;
     'search: {
         if g0 == 0.0 {
             break 'search;
@@ -856,7 +870,7 @@ fn fit_lambda<S>(
             if x > x_max || x < x_min {
                 break 'search;
             }
-            let g = try_x(x, &mut fit, false)?;
+            let g = try_x(x, &mut fit)?;
             if g == 0.0 {
                 break 'search;
             }
@@ -866,7 +880,7 @@ fn fit_lambda<S>(
                 // least energy of all, which bounds every slower drive's; where the drive there
                 // is late after all (the time jumps between), that bracket is searched
                 if step < 0.0 {
-                    let g = try_x(x_min, &mut fit, true)?;
+                    let g = try_x(x_min, &mut fit)?;
                     if g > 0.0 {
                         (xb, gb) = (x_min, g);
                         break;
@@ -881,7 +895,7 @@ fn fit_lambda<S>(
                 break;
             }
         }
-        crate::numeric::illinois(xa, ga, xb, gb, 0.0, 1e-4, max_iter, |x| try_x(x, &mut fit, false))?;
+        crate::numeric::illinois(xa, ga, xb, gb, 0.0, 1e-4, max_iter, |x| try_x(x, &mut fit))?;
         // a jump of the time: the two sides' drives, however far apart, are all there is to mix
         if !fit.mixed.as_ref().is_some_and(|m| m.0) && span >= 0.0 && fit.bracket().is_some_and(|(l, e)| l.min(-e) > tol) {
             if let Some(m) = mix(&fit) {
@@ -1280,6 +1294,11 @@ fn fit_all<'a>(dps: &mut [Dp<'a>], cases: &[Case], total: f64, tol: f64, mix: bo
     )
 }
 
+/// How near the two sides' time prices (the difference of their logarithms) locate a jump of the
+/// time closely enough to mix its drives and end the search: bisecting further found the same two
+/// drives again and again (a family section evaluated 53 prices over its band rounds, 41 with
+/// this rule).
+const JUMP_PRICE: f64 = 1e-3;
 /// Drives on either side of the target are mixed once they are this close in time, s.
 const MIX_SPAN_S: f64 = 2.0;
 /// A mix is taken when its energy is within this fraction of the least any drive can need at the
