@@ -1355,7 +1355,8 @@ fn mix_to_time(driver: &Driver, cases: &[Case], cost: StepCost, fit: &Fit<Vec<So
     let closest = |mixes: [Option<Vec<Solution>>; 2]| mixes.into_iter().flatten().min_by(|x, y| above(x).total_cmp(&above(y)));
     let mixed = |switch: Option<f64>| {
         closest(
-            [splice_to_time(driver, cases, cost, switch, a, b, target, tol), blend_to_time(driver, cases, cost, switch, a, b, target, tol)]
+            [splice_to_time, blend_to_time]
+                .map(|mix| mix(Mix { driver, cases, cost, switch, a, b, target, tol }))
                 .map(|m| m.map(|v| cases.iter().zip(v).map(|(c, (v, split))| trace(driver.veh, c.grid, cost, v, split, lambda)).collect())),
         )
     };
@@ -1370,6 +1371,20 @@ fn mix_to_time(driver: &Driver, cases: &[Case], cost: StepCost, fit: &Fit<Vec<So
 /// A mix of two drives of a section: its speeds at the grid points and the switches inside steps.
 type Path = (Vec<f64>, Vec<Split>);
 
+/// What the two mixes work with: the sections, their late drives `a` and early ones `b`, the time
+/// price to switch inside steps at (none: no switches), and the total time `target` within `tol`.
+#[derive(Clone, Copy)]
+struct Mix<'a> {
+    driver: &'a Driver<'a>,
+    cases: &'a [Case<'a>],
+    cost: StepCost<'a>,
+    switch: Option<f64>,
+    a: &'a [Solution],
+    b: &'a [Solution],
+    target: f64,
+    tol: f64,
+}
+
 /// The mix `v` of the drives `a` and `b` of section `c` with its switches inside steps at the time
 /// price `switch` ([`switch_in_steps`]; none without a price).
 fn switched(driver: &Driver, c: &Case, cost: StepCost, switch: Option<f64>, v: Vec<f64>, a: &Solution, b: &Solution) -> Path {
@@ -1381,17 +1396,8 @@ fn switched(driver: &Driver, c: &Case, cost: StepCost, switch: Option<f64>, v: V
 /// interpolated point by point (one `theta` for all, so that the accelerations interpolate too),
 /// kept within reach ([`blend`]), switching inside steps where that is cheaper at the time price
 /// `switch` ([`switch_in_steps`]), to the total time `target` within `tol`.
-#[allow(clippy::too_many_arguments)] // the two sides, their price and the target
-fn blend_to_time(
-    driver: &Driver,
-    cases: &[Case],
-    cost: StepCost,
-    switch: Option<f64>,
-    a: &[Solution],
-    b: &[Solution],
-    target: f64,
-    tol: f64,
-) -> Option<Vec<Path>> {
+fn blend_to_time(m: Mix) -> Option<Vec<Path>> {
+    let Mix { driver, cases, cost, switch, a, b, target, tol } = m;
     // the time of the plain mix (squared speeds mixed, not yet kept within reach)
     let plain = |theta: f64| -> f64 {
         cases
@@ -1456,17 +1462,8 @@ struct Stretch {
 /// of one time price that differ in structure (a climb taken at speed or not) mix badly point by
 /// point; spliced, they lie close to the straight line between them in time and energy, which is
 /// the least energy at the times between them where both are optimal.
-#[allow(clippy::too_many_arguments)] // the two sides, their price and the target
-fn splice_to_time(
-    driver: &Driver,
-    cases: &[Case],
-    cost: StepCost,
-    switch: Option<f64>,
-    a: &[Solution],
-    b: &[Solution],
-    target: f64,
-    tol: f64,
-) -> Option<Vec<Path>> {
+fn splice_to_time(m: Mix) -> Option<Vec<Path>> {
+    let Mix { driver, cases, cost, switch, a, b, target, tol } = m;
     let veh = driver.veh;
     // time and energy of the steps `from..to` of case `i` through the speeds `v(k)`
     let local = |i: usize, from: usize, to: usize, v: &dyn Fn(usize) -> f64| -> (f64, f64) {
