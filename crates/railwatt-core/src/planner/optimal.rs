@@ -47,6 +47,12 @@
 //! where it had no traction; failing that, a speed-capped DP, searched in a band around the early
 //! drive under the cap (re-centred where it binds, the full range last).
 //!
+//! Where a drive changes inside a step between two of the train's own drives (full traction to
+//! coasting, coasting to full braking), the step is driven as those two in turn, the switching
+//! point between the grid points ([`pure_switch`], in the forward pass and in the mixes): on the
+//! grid that step would run at constant acceleration, which at low speed is milliseconds slower
+//! for the same energy at the wheel.
+//!
 //! Objectives: traction energy at the wheel (regeneration not credited, as other tools count it),
 //! or net energy at the pantograph through the train's chain ([`PantographMap`]). The chain's
 //! losses are not linear in the force, so there a step may also end at partial levels between
@@ -442,60 +448,161 @@ fn running_time(g: &SectionGrid, v: &[f64], split: &[Split]) -> f64 {
     pieces(g, v, split).map(|(_, ds, v0, v1)| step_time(ds, v0, v1)).sum()
 }
 
+/// Step `k` of the drive through the speeds `v` (at the grid points), where the drive changes inside
+/// it between two of the train's own drives (full traction before it and coasting after, or
+/// coasting before and full braking after), driven as those two in turn: the switching point
+/// between the grid points placed so that the step ends at its speed. Returns the switch (its
+/// distance into the step and its speed) where it saves more than [`SWITCH_GAIN`] of the step's
+/// time, and each part is within what the train can do (under the step's limit and the all-out
+/// speeds `u`).
+///
+/// On the grid, the step where a drive changes runs at constant acceleration. The same energy at
+/// the wheel, spent as full traction and then coasting, gets there sooner, since the speed is
+/// higher in between. At low speed that is a lot of time: a 5 m step that ended an acceleration at
+/// 22 km/h took 7 ms longer than the switch, which the rest of the drive made up with more energy
+/// (the 5 m grid 0.054 % above its halving on that section). A cruise keeps its steps whole.
+fn pure_switch(driver: &Driver, g: &SectionGrid, u: &[f64], k: usize, v: &[f64]) -> Option<(f64, f64)> {
+    let n = g.steps();
+    let (v0, v1) = (v[k], v[k + 1]);
+    let ds = g.s[k + 1] - g.s[k];
+    let r = reach(driver, g, u, k, v0);
+    // the most a switch saves: the step's change of squared speed between its drives, relative
+    // to the squared speed, over 16
+    let span = (r.highest * r.highest - r.lowest * r.lowest) / (16.0 * v0 * v0).max(STALL_MPS);
+    if span < SWITCH_GAIN {
+        return None;
+    }
+    let slope = |j: usize, a: f64, b: f64| (b * b - a * a) / (2.0 * (g.s[j + 1] - g.s[j]));
+    let need = slope(k, v0, v1);
+    let coast = slope(k, v0, r.coast);
+    let traction = need > coast;
+    let (first, second) = if traction { (slope(k, v0, r.highest), coast) } else { (coast, slope(k, v0, r.lowest)) };
+    if (first - second).abs() <= 1e-9 * (1.0 + need.abs()) {
+        return None;
+    }
+    let x = (need - second) / (first - second);
+    if !(SWITCH_MIN..=1.0 - SWITCH_MIN).contains(&x) {
+        return None;
+    }
+    let len = x * ds;
+    let m2 = v0 * v0 + 2.0 * len * first;
+    let top = (u[k] * u[k] + x * (u[k + 1] * u[k + 1] - u[k] * u[k])).min(g.limit[k] * g.limit[k]);
+    if m2 <= STALL_MPS * STALL_MPS || m2 > top {
+        return None;
+    }
+    let m = m2.sqrt();
+    let plain = step_time(ds, v0, v1);
+    if plain - step_time(len, v0, m) - step_time(ds - len, m, v1) <= SWITCH_GAIN * plain {
+        return None;
+    }
+    // the drives either side: the first before the step (or the start), the second after it (or
+    // the stop), each within a hundredth of the difference between the two
+    let close = (first - second).abs() * 1e-2;
+    let before = k == 0 || {
+        let p = reach(driver, g, u, k - 1, v[k - 1]);
+        let want = if traction { p.highest } else { p.coast };
+        (slope(k - 1, v[k - 1], v[k]) - slope(k - 1, v[k - 1], want)).abs() <= close
+    };
+    let after = if k + 1 == n {
+        !traction
+    } else {
+        let q = reach(driver, g, u, k + 1, v1);
+        let want = if traction { q.coast } else { q.lowest };
+        (slope(k + 1, v1, v[k + 2]) - slope(k + 1, v1, want)).abs() <= close
+    };
+    (before && after && driver.can_drive(g, k, v0, m, len) && driver.can_drive(g, k, m, v1, ds - len)).then_some((len, m))
+}
+
+/// Energy and time of step `k` from `v0` to `v1` over `ds`, switching after `len` metres at the speed
+/// `m` where `switch` ([`pure_switch`]).
+#[allow(clippy::too_many_arguments)] // one step's state and grid
+#[inline]
+fn step_cost(veh: &Vehicle, g: &SectionGrid, cost: StepCost, k: usize, v0: f64, v1: f64, ds: f64, switch: Option<(f64, f64)>) -> (f64, f64) {
+    let piece = |v0: f64, v1: f64, len: f64| {
+        let dt = step_time(len, v0, v1);
+        (cost.energy(veh, g, k, v0, v1, len, dt).0, dt)
+    };
+    match switch {
+        None => piece(v0, v1, ds),
+        Some((len, m)) => {
+            let (a, b) = (piece(v0, m, len), piece(m, v1, ds - len));
+            (a.0 + b.0, a.1 + b.1)
+        }
+    }
+}
+
 /// Where a mix of the drives `a` and `b` (speeds at the grid points) driven through the speeds `v`
-/// is cheaper at the time price `lambda` with a switch inside a step: one drive's acceleration (in
-/// squared speed per metre) for part of the step, then the other's, the switching point between
-/// the grid points placed so that the step ends at `v`'s speed. The chain's losses are not linear
-/// in the force: where one drive coasts through a step and the other brakes, the mix's gentle
-/// braking regenerates less than coasting and braking in turn, which is what moving the point
-/// where braking starts means. Each part stays within what the train reaches from its start (and
-/// under the step's limit and the all-out speeds); the drives before the switches are filled in
-/// by [`trace`].
+/// is cheaper at the time price `lambda` with a switch inside one of the steps `steps` (ascending):
+/// one acceleration (in squared speed per metre) for part of the step, then another, the switching
+/// point between the grid points placed so that the step ends at `v`'s speed. Switched between:
+/// the train's own drives ([`pure_switch`]: the sides' drives switch so, and a mix of their speeds
+/// would lose it), and with `between`, the two drives' accelerations. The chain's losses are not
+/// linear in the force: where one drive coasts through a step and the other brakes, the mix's
+/// gentle braking regenerates less than coasting and braking in turn, which is what moving the
+/// point where braking starts means. Each part stays within what the train reaches from its start
+/// (and under the step's limit and the all-out speeds); the drives before the switches are filled
+/// in by [`trace`].
 #[allow(clippy::too_many_arguments)] // a mix's drives and its grid
-fn switch_in_steps(driver: &Driver, g: &SectionGrid, u: &[f64], cost: StepCost, lambda: f64, v: &[f64], a: &[f64], b: &[f64]) -> Vec<Split> {
+fn switch_in_steps(
+    driver: &Driver,
+    g: &SectionGrid,
+    u: &[f64],
+    cost: StepCost,
+    lambda: f64,
+    v: &[f64],
+    steps: impl IntoIterator<Item = usize>,
+    between: Option<(&[f64], &[f64])>,
+) -> Vec<Split> {
     let veh = driver.veh;
     let mut out = Vec::new();
-    for k in 0..g.steps() {
+    for k in steps {
         let ds = g.s[k + 1] - g.s[k];
-        let slope = |w: &[f64]| (w[k + 1] * w[k + 1] - w[k] * w[k]) / (2.0 * ds);
         let (v0, v1) = (v[k], v[k + 1]);
-        let need = slope(v);
-        let (sa, sb) = (slope(a), slope(b));
-        if (sa - sb).abs() <= 1e-9 * (1.0 + need.abs()) {
-            continue;
-        }
-        let price = |v0: f64, v1: f64, len: f64| {
-            let dt = step_time(len, v0, v1);
-            cost.energy(veh, g, k, v0, v1, len, dt).0 + lambda * dt
+        let price = |switch: Option<(f64, f64)>| {
+            let (e, dt) = step_cost(veh, g, cost, k, v0, v1, ds, switch);
+            e + lambda * dt
         };
-        let mut best = (price(v0, v1, ds), None);
-        for (first, second) in [(sa, sb), (sb, sa)] {
-            let x = (need - second) / (first - second);
-            if !(SWITCH_MIN..=1.0 - SWITCH_MIN).contains(&x) {
-                continue;
+        let mut best = (price(None), None);
+        let mut consider = |switch: Option<(f64, f64)>| {
+            if let Some(p) = switch.map(|sw| price(Some(sw))).filter(|&p| p < best.0) {
+                best = (p, switch);
             }
-            let len = x * ds;
-            let m2 = v0 * v0 + 2.0 * len * first;
-            let top = (u[k] * u[k] + x * (u[k + 1] * u[k + 1] - u[k] * u[k])).min(g.limit[k] * g.limit[k]);
-            if m2 <= STALL_MPS * STALL_MPS || m2 > top {
-                continue;
-            }
-            let m = m2.sqrt();
-            if !driver.can_drive(g, k, v0, m, len) || !driver.can_drive(g, k, m, v1, ds - len) {
-                continue;
-            }
-            let p = price(v0, m, len) + price(m, v1, ds - len);
-            if p < best.0 {
-                best = (p, Some(Split { k, s: g.s[k] + len, v: m, before: Drive::Coast }));
+        };
+        consider(pure_switch(driver, g, u, k, v));
+        if let Some((a, b)) = between {
+            let slope = |w: &[f64]| (w[k + 1] * w[k + 1] - w[k] * w[k]) / (2.0 * ds);
+            let need = (v1 * v1 - v0 * v0) / (2.0 * ds);
+            let (sa, sb) = (slope(a), slope(b));
+            if (sa - sb).abs() > 1e-9 * (1.0 + need.abs()) {
+                for (first, second) in [(sa, sb), (sb, sa)] {
+                    let x = (need - second) / (first - second);
+                    if !(SWITCH_MIN..=1.0 - SWITCH_MIN).contains(&x) {
+                        continue;
+                    }
+                    let len = x * ds;
+                    let m2 = v0 * v0 + 2.0 * len * first;
+                    let top = (u[k] * u[k] + x * (u[k + 1] * u[k + 1] - u[k] * u[k])).min(g.limit[k] * g.limit[k]);
+                    if m2 <= STALL_MPS * STALL_MPS || m2 > top {
+                        continue;
+                    }
+                    let m = m2.sqrt();
+                    if driver.can_drive(g, k, v0, m, len) && driver.can_drive(g, k, m, v1, ds - len) {
+                        consider(Some((len, m)));
+                    }
+                }
             }
         }
-        out.extend(best.1);
+        out.extend(best.1.map(|(len, m)| Split { k, s: g.s[k] + len, v: m, before: Drive::Coast }));
     }
     out
 }
 
 /// The least part of a step that either drive of a switch inside it takes ([`switch_in_steps`]).
 const SWITCH_MIN: f64 = 1e-3;
+
+/// The least time a switch between the train's drives inside a step must save ([`pure_switch`]),
+/// a fraction of the step's time.
+const SWITCH_GAIN: f64 = 1e-4;
 
 impl<'a> Dp<'a> {
     /// States between `lo[k]` and `hi[k]` (both included) every `dv`.
@@ -761,7 +868,8 @@ impl<'a> Dp<'a> {
             }
             v.push(best.1);
         }
-        Ok(trace(self.driver.veh, g, self.cost, v, Vec::new(), lambda))
+        let split = switch_in_steps(self.driver, g, self.u, self.cost, lambda, &v, 0..n, None);
+        Ok(trace(self.driver.veh, g, self.cost, v, split, lambda))
     }
 
     fn solve(&mut self, lambda: f64) -> Result<Solution> {
@@ -781,15 +889,16 @@ struct Fit<S> {
 }
 
 impl<S> Fit<S> {
-    /// Keeps an evaluation where it is the closest on its side, or as close at a price nearer the
-    /// other side's (the same drive, optimal at both prices: nearer the jump of the time between
-    /// the sides, it locates the jump and bounds the energy of the drives between more tightly,
-    /// see [`mix_to_time`]); whether it is kept.
-    fn keep(&mut self, err: f64, lambda: f64, s: S) -> bool {
+    /// Keeps an evaluation where it is the closest on its side, or as close within `tol` at a
+    /// price nearer the other side's: the same drive, optimal at both prices, or one that differs
+    /// from it by a switch inside a step ([`switch_in_steps`]: hundredths of a second). Nearer the
+    /// jump of the time between the sides, it locates the jump and bounds the energy of the drives
+    /// between more tightly (see [`mix_to_time`]). Returns whether it is kept.
+    fn keep(&mut self, err: f64, lambda: f64, tol: f64, s: S) -> bool {
         let late = err > 0.0;
         let side = if late { &mut self.late } else { &mut self.early };
         let nearer = |x: f64| if late { lambda > x } else { lambda < x };
-        let kept = side.as_ref().is_none_or(|x| err.abs() < x.0.abs() || (err.abs() <= x.0.abs() + 1e-9 && nearer(x.1)));
+        let kept = side.as_ref().is_none_or(|x| err.abs() < x.0.abs() || (err.abs() <= x.0.abs() + tol && nearer(x.1)));
         if kept {
             *side = Some((err, lambda, s));
         }
@@ -840,7 +949,7 @@ fn fit_lambda<S>(
     let mut try_x = |x: f64, fit: &mut Fit<S>| -> Result<f64> {
         let (t, s) = eval(x.exp())?;
         let g = t - target;
-        let kept = fit.keep(g, x.exp(), s);
+        let kept = fit.keep(g, x.exp(), tol, s);
         // sides close in time, or at a jump of the time (however far apart), are mixed
         let at_jump = span >= 0.0 && fit.at_jump();
         if kept && g.abs() > tol && fit.bracket().is_some_and(|(l, e)| l - e <= span || at_jump) {
@@ -1353,16 +1462,16 @@ fn mix_to_time(driver: &Driver, cases: &[Case], cost: StepCost, fit: &Fit<Vec<So
         within(e, bound, scale, MIX_TIGHT)
     };
     let closest = |mixes: [Option<Vec<Solution>>; 2]| mixes.into_iter().flatten().min_by(|x, y| above(x).total_cmp(&above(y)));
-    let mixed = |switch: Option<f64>| {
+    let mixed = |switch: bool| {
         closest(
             [splice_to_time, blend_to_time]
-                .map(|mix| mix(Mix { driver, cases, cost, switch, a, b, target, tol }))
+                .map(|mix| mix(Mix { driver, cases, cost, lambda, switch, a, b, target, tol }))
                 .map(|m| m.map(|v| cases.iter().zip(v).map(|(c, (v, split))| trace(driver.veh, c.grid, cost, v, split, lambda)).collect())),
         )
     };
-    let sols = match mixed(None) {
+    let sols = match mixed(false) {
         Some(s) if tight(&s) => s,
-        plain => closest([plain, mixed(Some(lambda))])?,
+        plain => closest([plain, mixed(true)])?,
     };
     let (e, bound) = judged(&sols);
     as_good(e, bound, scale).then(|| (tight(&sols), sols))
@@ -1372,13 +1481,15 @@ fn mix_to_time(driver: &Driver, cases: &[Case], cost: StepCost, fit: &Fit<Vec<So
 type Path = (Vec<f64>, Vec<Split>);
 
 /// What the two mixes work with: the sections, their late drives `a` and early ones `b`, the time
-/// price to switch inside steps at (none: no switches), and the total time `target` within `tol`.
+/// price `lambda` that switches inside steps are judged at and whether they may switch between the
+/// two drives (`switch`), and the total time `target` within `tol`.
 #[derive(Clone, Copy)]
 struct Mix<'a> {
     driver: &'a Driver<'a>,
     cases: &'a [Case<'a>],
     cost: StepCost<'a>,
-    switch: Option<f64>,
+    lambda: f64,
+    switch: bool,
     a: &'a [Solution],
     b: &'a [Solution],
     target: f64,
@@ -1386,18 +1497,28 @@ struct Mix<'a> {
 }
 
 /// The mix `v` of the drives `a` and `b` of section `c` with its switches inside steps at the time
-/// price `switch` ([`switch_in_steps`]; none without a price).
-fn switched(driver: &Driver, c: &Case, cost: StepCost, switch: Option<f64>, v: Vec<f64>, a: &Solution, b: &Solution) -> Path {
-    let split = switch.map_or_else(Vec::new, |lambda| switch_in_steps(driver, c.grid, &c.all_out.v, cost, lambda, &v, &a.run.v, &b.run.v));
+/// price `lambda` ([`switch_in_steps`]): between the two drives' accelerations in every step where
+/// `switch`, and between the train's own in the steps where either drive switched.
+#[allow(clippy::too_many_arguments)] // a mix, its two drives and its price
+fn switched(driver: &Driver, c: &Case, cost: StepCost, lambda: f64, switch: bool, v: Vec<f64>, a: &Solution, b: &Solution) -> Path {
+    let u = &c.all_out.v;
+    let split = if switch {
+        switch_in_steps(driver, c.grid, u, cost, lambda, &v, 0..c.grid.steps(), Some((&a.run.v, &b.run.v)))
+    } else {
+        let mut steps: Vec<usize> = a.run.split.iter().chain(&b.run.split).map(|x| x.k).collect();
+        steps.sort_unstable();
+        steps.dedup();
+        switch_in_steps(driver, c.grid, u, cost, lambda, &v, steps, None)
+    };
     (v, split)
 }
 
 /// The sections' speeds mixed between the late drives `a` and the early ones `b`: squared speeds
 /// interpolated point by point (one `theta` for all, so that the accelerations interpolate too),
 /// kept within reach ([`blend`]), switching inside steps where that is cheaper at the time price
-/// `switch` ([`switch_in_steps`]), to the total time `target` within `tol`.
+/// ([`switched`]), to the total time `target` within `tol`.
 fn blend_to_time(m: Mix) -> Option<Vec<Path>> {
-    let Mix { driver, cases, cost, switch, a, b, target, tol } = m;
+    let Mix { driver, cases, cost, lambda, switch, a, b, target, tol } = m;
     // the time of the plain mix (squared speeds mixed, not yet kept within reach)
     let plain = |theta: f64| -> f64 {
         cases
@@ -1432,7 +1553,7 @@ fn blend_to_time(m: Mix) -> Option<Vec<Path>> {
         let v: Vec<Path> = cases
             .iter()
             .zip(a.iter().zip(b))
-            .map(|(c, (sa, sb))| blend(driver, c.grid, &c.all_out.v, &sa.run.v, &sb.run.v, theta).map(|v| switched(driver, c, cost, switch, v, sa, sb)))
+            .map(|(c, (sa, sb))| blend(driver, c.grid, &c.all_out.v, &sa.run.v, &sb.run.v, theta).map(|v| switched(driver, c, cost, lambda, switch, v, sa, sb)))
             .collect::<Option<_>>()?;
         let t: f64 = cases.iter().zip(&v).map(|(c, (v, split))| running_time(c.grid, v, split)).sum();
         if (t - target).abs() <= tol {
@@ -1458,12 +1579,12 @@ struct Stretch {
 /// `target` within `tol`: the stretches between the points where their speeds cross
 /// ([`Stretch`]) taken from one drive or the other, those that buy time cheapest (the least
 /// energy per second) from the early one, and the last of them mixed in squared speed, switching
-/// inside steps where that is cheaper at the time price `switch` ([`switch_in_steps`]). Two drives
+/// inside steps where that is cheaper at the time price ([`switched`]). Two drives
 /// of one time price that differ in structure (a climb taken at speed or not) mix badly point by
 /// point; spliced, they lie close to the straight line between them in time and energy, which is
 /// the least energy at the times between them where both are optimal.
 fn splice_to_time(m: Mix) -> Option<Vec<Path>> {
-    let Mix { driver, cases, cost, switch, a, b, target, tol } = m;
+    let Mix { driver, cases, cost, lambda, switch, a, b, target, tol } = m;
     let veh = driver.veh;
     // time and energy of the steps `from..to` of case `i` through the speeds `v(k)`
     let local = |i: usize, from: usize, to: usize, v: &dyn Fn(usize) -> f64| -> (f64, f64) {
@@ -1572,7 +1693,9 @@ fn splice_to_time(m: Mix) -> Option<Vec<Path>> {
             .iter()
             .zip(&wanted)
             .zip(a.iter().zip(b))
-            .map(|((c, w), (sa, sb))| follow(driver, c.grid, &c.all_out.v, &[0.0], |k| w[k], |_| true).map(|v| switched(driver, c, cost, switch, v, sa, sb)))
+            .map(|((c, w), (sa, sb))| {
+                follow(driver, c.grid, &c.all_out.v, &[0.0], |k| w[k], |_| true).map(|v| switched(driver, c, cost, lambda, switch, v, sa, sb))
+            })
             .collect::<Option<_>>()?;
         let t: f64 = cases.iter().zip(&v).map(|(c, (v, split))| running_time(c.grid, v, split)).sum();
         if (t - target).abs() <= tol {
