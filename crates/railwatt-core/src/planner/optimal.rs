@@ -468,7 +468,7 @@ fn pure_switch(driver: &Driver, g: &SectionGrid, u: &[f64], k: usize, v: &[f64])
     let r = reach(driver, g, u, k, v0);
     // the most a switch saves: the step's change of squared speed between its drives, relative
     // to the squared speed, over 16
-    let span = (r.highest * r.highest - r.lowest * r.lowest) / (16.0 * v0 * v0).max(STALL_MPS);
+    let span = (r.highest * r.highest - r.lowest * r.lowest) / (16.0 * v0 * v0).max(STALL_MPS * STALL_MPS);
     if span < SWITCH_GAIN {
         return None;
     }
@@ -477,20 +477,7 @@ fn pure_switch(driver: &Driver, g: &SectionGrid, u: &[f64], k: usize, v: &[f64])
     let coast = slope(k, v0, r.coast);
     let traction = need > coast;
     let (first, second) = if traction { (slope(k, v0, r.highest), coast) } else { (coast, slope(k, v0, r.lowest)) };
-    if (first - second).abs() <= 1e-9 * (1.0 + need.abs()) {
-        return None;
-    }
-    let x = (need - second) / (first - second);
-    if !(SWITCH_MIN..=1.0 - SWITCH_MIN).contains(&x) {
-        return None;
-    }
-    let len = x * ds;
-    let m2 = v0 * v0 + 2.0 * len * first;
-    let top = (u[k] * u[k] + x * (u[k + 1] * u[k + 1] - u[k] * u[k])).min(g.limit[k] * g.limit[k]);
-    if m2 <= STALL_MPS * STALL_MPS || m2 > top {
-        return None;
-    }
-    let m = m2.sqrt();
+    let (len, m) = switch_point(driver, g, u, k, v0, v1, first, second)?;
     let plain = step_time(ds, v0, v1);
     if plain - step_time(len, v0, m) - step_time(ds - len, m, v1) <= SWITCH_GAIN * plain {
         return None;
@@ -510,7 +497,32 @@ fn pure_switch(driver: &Driver, g: &SectionGrid, u: &[f64], k: usize, v: &[f64])
         let want = if traction { q.coast } else { q.lowest };
         (slope(k + 1, v1, v[k + 2]) - slope(k + 1, v1, want)).abs() <= close
     };
-    (before && after && driver.can_drive(g, k, v0, m, len) && driver.can_drive(g, k, m, v1, ds - len)).then_some((len, m))
+    (before && after).then_some((len, m))
+}
+
+/// Where step `k` from `v0` to `v1` switches from the acceleration `first` (squared speed per
+/// metre) to `second` so that it ends at `v1`: the distance into the step and the speed there,
+/// where each part is at least [`SWITCH_MIN`] of the step, within what the train can do, above a
+/// standstill and under the step's limit and the all-out speeds `u`.
+#[allow(clippy::too_many_arguments)] // one step's state and grid
+fn switch_point(driver: &Driver, g: &SectionGrid, u: &[f64], k: usize, v0: f64, v1: f64, first: f64, second: f64) -> Option<(f64, f64)> {
+    let ds = g.s[k + 1] - g.s[k];
+    let need = (v1 * v1 - v0 * v0) / (2.0 * ds);
+    if (first - second).abs() <= 1e-9 * (1.0 + need.abs()) {
+        return None;
+    }
+    let x = (need - second) / (first - second);
+    if !(SWITCH_MIN..=1.0 - SWITCH_MIN).contains(&x) {
+        return None;
+    }
+    let len = x * ds;
+    let m2 = v0 * v0 + 2.0 * len * first;
+    let top = (u[k] * u[k] + x * (u[k + 1] * u[k + 1] - u[k] * u[k])).min(g.limit[k] * g.limit[k]);
+    if m2 <= STALL_MPS * STALL_MPS || m2 > top {
+        return None;
+    }
+    let m = m2.sqrt();
+    (driver.can_drive(g, k, v0, m, len) && driver.can_drive(g, k, m, v1, ds - len)).then_some((len, m))
 }
 
 /// Energy and time of step `k` from `v0` to `v1` over `ds`, switching after `len` metres at the speed
@@ -571,25 +583,9 @@ fn switch_in_steps(
         consider(pure_switch(driver, g, u, k, v));
         if let Some((a, b)) = between {
             let slope = |w: &[f64]| (w[k + 1] * w[k + 1] - w[k] * w[k]) / (2.0 * ds);
-            let need = (v1 * v1 - v0 * v0) / (2.0 * ds);
             let (sa, sb) = (slope(a), slope(b));
-            if (sa - sb).abs() > 1e-9 * (1.0 + need.abs()) {
-                for (first, second) in [(sa, sb), (sb, sa)] {
-                    let x = (need - second) / (first - second);
-                    if !(SWITCH_MIN..=1.0 - SWITCH_MIN).contains(&x) {
-                        continue;
-                    }
-                    let len = x * ds;
-                    let m2 = v0 * v0 + 2.0 * len * first;
-                    let top = (u[k] * u[k] + x * (u[k + 1] * u[k + 1] - u[k] * u[k])).min(g.limit[k] * g.limit[k]);
-                    if m2 <= STALL_MPS * STALL_MPS || m2 > top {
-                        continue;
-                    }
-                    let m = m2.sqrt();
-                    if driver.can_drive(g, k, v0, m, len) && driver.can_drive(g, k, m, v1, ds - len) {
-                        consider(Some((len, m)));
-                    }
-                }
+            for (first, second) in [(sa, sb), (sb, sa)] {
+                consider(switch_point(driver, g, u, k, v0, v1, first, second));
             }
         }
         out.extend(best.1.map(|(len, m)| Split { k, s: g.s[k] + len, v: m, before: Drive::Coast }));
