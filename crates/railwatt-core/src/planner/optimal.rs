@@ -894,7 +894,7 @@ impl<S> Fit<S> {
         let late = err > 0.0;
         let side = if late { &mut self.late } else { &mut self.early };
         let nearer = |x: f64| if late { lambda > x } else { lambda < x };
-        let kept = side.as_ref().is_none_or(|x| err.abs() < x.0.abs() || (err.abs() <= x.0.abs() + tol && nearer(x.1)));
+        let kept = side.as_ref().is_none_or(|x| err.abs() < x.0.abs() || (err.abs() <= x.0.abs() * (1.0 + KEEP_SLACK) + tol && nearer(x.1)));
         if kept {
             *side = Some((err, lambda, s));
         }
@@ -1404,6 +1404,12 @@ fn fit_all<'a>(dps: &mut [Dp<'a>], cases: &[Case], total: f64, tol: f64, mix: bo
 /// drives again and again (a family section evaluated 53 prices over its band rounds, 41 with
 /// this rule).
 const JUMP_PRICE: f64 = 1e-3;
+
+/// How much farther from the target (relative, besides the time tolerance) a drive at a price
+/// nearer the other side may be and still be kept as its side ([`Fit::keep`]): a drive's time
+/// varies a little from price to price as its switches inside steps move (the pathological climb's
+/// early drive by 0.06 s in 4.7 s), and the jump is located only if such drives are kept.
+const KEEP_SLACK: f64 = 0.05;
 /// Drives on either side of the target are mixed once they are this close in time, s.
 const MIX_SPAN_S: f64 = 2.0;
 /// A mix is taken when its energy is within this fraction of the least any drive can need at the
