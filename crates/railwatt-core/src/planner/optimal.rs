@@ -333,6 +333,12 @@ struct Dp<'a> {
     t_w: Vec<f32>,
     /// Cost-to-go of every state for the last `lambda`.
     j: Vec<f64>,
+    /// Whether the forward pass switches inside the steps where the drive changes
+    /// ([`pure_switch`]): not on the coarse level, which only guides the fine one. On its 50 m
+    /// steps a switch moves the time a hundred times as much as on the fine grid's, and the price
+    /// it handed on led the pathological climb's fine level through 17 evaluations in two band
+    /// rounds: 127 ms, 66 ms without (the family's figures the same either way).
+    switch: bool,
 }
 
 /// The result of one DP solve: speeds at the grid points, the drive of each step, the objective's
@@ -637,6 +643,7 @@ impl<'a> Dp<'a> {
             t_j: Vec::new(),
             t_w: Vec::new(),
             j: Vec::new(),
+            switch: true,
         };
         dp.tabulate();
         dp
@@ -864,7 +871,7 @@ impl<'a> Dp<'a> {
             }
             v.push(best.1);
         }
-        let split = switch_in_steps(self.driver, g, self.u, self.cost, lambda, &v, 0..n, None);
+        let split = if self.switch { switch_in_steps(self.driver, g, self.u, self.cost, lambda, &v, 0..n, None) } else { Vec::new() };
         Ok(trace(self.driver.veh, g, self.cost, v, split, lambda))
     }
 
@@ -1049,7 +1056,7 @@ impl Coarse {
         // speed over long coasting arcs (seen on long sections with large margins)
         let top = self.u.iter().copied().fold(0.0, f64::max);
         let dv = (top / 100.0).clamp(0.4 * res.coarse_speed_step_mps, res.coarse_speed_step_mps);
-        Dp::new(driver, &self.grid, &self.u, cost, &self.zeros, &self.u, dv)
+        Dp { switch: false, ..Dp::new(driver, &self.grid, &self.u, cost, &self.zeros, &self.u, dv) }
     }
 
     /// The coarse trajectory `vc` at the fine grid's points (`v^2` interpolated in `s` between
