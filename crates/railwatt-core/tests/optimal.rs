@@ -137,17 +137,13 @@ fn matches_the_reference_on_a_graded_track() {
     against_reference("regional_emu_15kv", &k, "graded 4 km");
 }
 
-/// A climb into the stop (a family section: 46 km/h for 4.4 km down 13 and 33 per mille, then
-/// 2.5 km up 12 per mille): the train coasts up and brakes late, from a low speed. A step of
-/// constant deceleration from point to point brakes the last few metres too gently (at 5 m, a
-/// second late); with the steps halved toward the stop the plan on the planner's grid and on the
-/// grid halved in space and speed agree within the 0.05 % (without: 0.11 %).
-#[test]
-fn a_climb_into_the_stop_converges_under_refinement() {
-    let veh = Vehicle::from_spec(&train("regional_emu_15kv").vehicle);
-    let rows = [("A", 0.0, 46.0, 0.0), ("", 1.291, 46.0, -17.4), ("", 4.36, 156.0, -118.4), ("B", 6.849, 156.0, -87.8)];
-    let all_out = plan(&veh, &single_stop(&rows, 1e5), &PlanOptions { mode: Mode::AllOut, ..Default::default() }).unwrap().sections[0].achieved_s;
-    let k = single_stop(&rows, (all_out * 1.33).round());
+/// The gap between the energy-optimal plan on the planner's grid and on the grid halved in space
+/// and speed, at equal running time (with the halved grid's time price), for `train` on the section
+/// `rows` run in `1 + margin` times its all-out time.
+fn grid_vs_halving(train_name: &str, rows: &[(&str, f64, f64, f64)], margin: f64) -> f64 {
+    let veh = Vehicle::from_spec(&train(train_name).vehicle);
+    let all_out = plan(&veh, &single_stop(rows, 1e5), &PlanOptions { mode: Mode::AllOut, ..Default::default() }).unwrap().sections[0].achieved_s;
+    let k = single_stop(rows, (all_out * (1.0 + margin)).round());
     let run = |step: f64, dv: f64| {
         let p = plan(&veh, &k, &PlanOptions { mode: Mode::EnergyOptimal, max_step_m: step, speed_step_mps: dv, ..Default::default() }).unwrap();
         let s = &p.sections[0];
@@ -156,10 +152,32 @@ fn a_climb_into_the_stop_converges_under_refinement() {
     };
     let (e, t, _) = run(5.0, 0.05);
     let (eh, th, lh) = run(2.5, 0.025);
-    // at equal running time, with the halved grid's time price
-    let gap = e / (eh + lh * (th - t)) - 1.0;
+    e / (eh + lh * (th - t)) - 1.0
+}
+
+/// A climb into the stop (a family section: 46 km/h for 4.4 km down 13 and 33 per mille, then
+/// 2.5 km up 12 per mille): the train coasts up and brakes late, from a low speed. A step of
+/// constant deceleration from point to point brakes the last few metres too gently (at 5 m, a
+/// second late); with the steps halved toward the stop the plan on the planner's grid and on the
+/// grid halved in space and speed agree within the 0.05 % (without: 0.11 %).
+#[test]
+fn a_climb_into_the_stop_converges_under_refinement() {
+    let gap =
+        grid_vs_halving("regional_emu_15kv", &[("A", 0.0, 46.0, 0.0), ("", 1.291, 46.0, -17.4), ("", 4.36, 156.0, -118.4), ("B", 6.849, 156.0, -87.8)], 0.33);
     println!("climb into the stop, margin 33 %: grid vs halving {:+.4} %", 100.0 * gap);
-    assert!(gap.abs() <= 5e-4, "grid {e} J in {t} s, halved {eh} J in {th} s");
+    assert!(gap.abs() <= 5e-4, "grid vs halving {:+.4} %", 100.0 * gap);
+}
+
+/// A short accelerate-and-coast (a family section: 2.1 km down 17 per mille, 34 % margin): the
+/// acceleration ends at 22 km/h after 30 m, and the train coasts to the brake. On the grid the step
+/// where it ends runs at constant acceleration, 7 ms slower than full traction then coasting for
+/// the same energy; driven as those two, the grid and its halving agree within 0.01 % (without:
+/// 0.054 %).
+#[test]
+fn the_end_of_an_acceleration_converges_under_refinement() {
+    let gap = grid_vs_halving("intercity_1500v", &[("A", 0.0, 98.0, 0.0), ("B", 2.1172, 98.0, -35.482)], 0.34);
+    println!("accelerate and coast down 17 per mille, margin 34 %: grid vs halving {:+.4} %", 100.0 * gap);
+    assert!(gap.abs() <= 1e-4, "grid vs halving {:+.4} %", 100.0 * gap);
 }
 
 #[test]

@@ -1599,10 +1599,8 @@ fn splice_to_time(m: Mix) -> Option<Vec<Path>> {
     let local = |i: usize, from: usize, to: usize, v: &dyn Fn(usize) -> f64| -> (f64, f64) {
         let g = cases[i].grid;
         (from..to).fold((0.0, 0.0), |(t, e), k| {
-            let (v0, v1) = (v(k), v(k + 1));
-            let ds = g.s[k + 1] - g.s[k];
-            let dt = step_time(ds, v0, v1);
-            (t + dt, e + cost.energy(veh, g, k, v0, v1, ds, dt).0)
+            let (ek, dt) = step_cost(veh, g, cost, k, v(k), v(k + 1), g.s[k + 1] - g.s[k], None);
+            (t + dt, e + ek)
         })
     };
     let mixed = |i: usize, st: (usize, usize), theta: f64| {
