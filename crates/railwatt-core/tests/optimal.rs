@@ -450,7 +450,13 @@ fn pantograph_energy(veh: &Vehicle, map: &railwatt_core::planner::optimal::Panto
 
 /// The pantograph objective against the reference DP (its controls with levels of the force, as
 /// the chain's table needs: see `reference_dp::reference_with`) on the regional train (T01) and the
-/// metro (T03), on the planner's grid and on the grid halved in space and speed.
+/// metro (T03), on the planner's grid and on the grid halved in space and speed. The plain
+/// reference cannot pulse inside its steps, only alternate whole steps, so on its grid it stays
+/// above the optimum where pulsing pays (the metro: its energy falls by 0.03 % with every halving);
+/// the planner pulses ([`StepCost::relaxed_energy`]) and must come within 0.1 % of the same
+/// reference run on the pulsed costs (the relaxed problem, whose optimum finer and finer
+/// alternation approaches), and never above the plain one. The planner's energy is counted on its
+/// own steps through the plain table, pulses and all, so the pulses must be driven to count.
 #[test]
 fn the_pantograph_objective_matches_the_reference_on_its_grid_and_the_halved_one() {
     use railwatt_core::planner::optimal::{Objective, PantographMap, StepCost};
@@ -472,24 +478,34 @@ fn the_pantograph_objective_matches_the_reference_on_its_grid_and_the_halved_one
         let map = PantographMap::new(&railwatt_core::Model::compile(&t, &g, &bare).unwrap(), false).unwrap();
         let veh = Vehicle::from_spec(&t.vehicle);
         let cost = StepCost::Pantograph(&map);
-        let (tr, er) = reference_dp::reference_with(&veh, &k, 0.05, (12, 20), 5.0, |g, kk, v0, v1, ds, dt| cost.energy(&veh, g, kk, v0, v1, ds, dt).0);
+        let (tr, er) = reference_dp::reference_with(&veh, &k, 0.05, (12, 20), 5.0, |g, kk, v0, v1, ds, dt, _| cost.energy(&veh, g, kk, v0, v1, ds, dt).0);
+        let (tx, ex) =
+            reference_dp::reference_with(&veh, &k, 0.05, (12, 20), 5.0, |g, kk, v0, v1, ds, dt, r| cost.relaxed_energy(&veh, g, kk, v0, v1, ds, dt, r).0);
+        let mut on_grid = None;
         for (step, dv) in [(5.0, 0.05), (2.5, 0.025)] {
             let opts = PlanOptions { mode: Mode::EnergyOptimal, objective: Objective::Pantograph, max_step_m: step, speed_step_mps: dv, ..Default::default() };
             let p = railwatt_core::planner::plan_with(&veh, &k, &opts, Some(&map), None).unwrap();
             let s = &p.sections[0];
-            // at the reference's time, with the planner's price (that of the energy above the
+            // at the references' times, with the planner's price (that of the energy above the
             // standstill draw)
             let lambda = s.time_price_kw.unwrap() * 1e3 + map.standstill_w();
-            let e = pantograph_energy(&veh, &map, &p) + lambda * (s.achieved_s - tr);
+            let at = |t: f64| pantograph_energy(&veh, &map, &p) + lambda * (s.achieved_s - t);
+            let (e, ep) = (at(tr), at(tx));
             println!(
-                "{tn}, {what}, steps {step} m, {dv} m/s: planner {:.4} kWh at {tr:.2} s ({:.2} s planned), reference {:.4} kWh: {:+.3} %",
+                "{tn}, {what}, steps {step} m, {dv} m/s: planner {:.4} kWh ({:.2} s planned); reference {:.4} kWh at {tr:.2} s: {:+.3} %, pulsed {:.4} kWh at {tx:.2} s: {:+.3} %",
                 e / 3.6e6,
                 s.achieved_s,
                 er / 3.6e6,
-                100.0 * (e / er - 1.0)
+                100.0 * (e / er - 1.0),
+                ex / 3.6e6,
+                100.0 * (ep / ex - 1.0)
             );
             assert!((s.achieved_s - s.scheduled_s).abs() <= 0.05 + 1e-9, "{what}: {} s for {} s", s.achieved_s, s.scheduled_s);
-            assert!((e / er - 1.0).abs() <= gap, "{what}, steps {step} m: planner {e} J, reference {er} J");
+            assert!(e <= er * (1.0 + 1e-4), "{what}, steps {step} m: planner {e} J, reference {er} J");
+            assert!((ep / ex - 1.0).abs() <= gap, "{what}, steps {step} m: planner {ep} J, pulsed reference {ex} J");
+            // the 0.05 % between a grid and its halving
+            let e0 = *on_grid.get_or_insert(e);
+            assert!((e / e0 - 1.0).abs() <= 5e-4, "{what}: {e} J on the halved grid, {e0} J on the planner's");
         }
     }
 }

@@ -56,7 +56,12 @@
 //! Objectives: traction energy at the wheel (regeneration not credited, as other tools count it),
 //! or net energy at the pantograph through the train's chain ([`PantographMap`]). The chain's
 //! losses are not linear in the force, so there a step may also end at partial levels between
-//! coasting and full traction or full braking ([`PARTIAL_LEVELS`]).
+//! coasting and full traction or full braking ([`PARTIAL_LEVELS`]); and where the chain is poor at
+//! light load, a steady partial force draws more than pulsing between two others of the same
+//! average (coasting and the chain's best load): the DP prices each step at the better of the two
+//! (the lower convex hull of the chain's table in the force, within the forces the train can have
+//! there: [`StepCost::relaxed_energy`]), and the forward pass drives the pulses inside the steps
+//! ([`pulse`]).
 
 use super::line::{Line, SectionGrid};
 use super::section::{step_time, Drive, Driver, SectionRun, Split};
@@ -84,13 +89,74 @@ pub struct PantographMap {
     dv: f64,
     nv: usize,
     p: Vec<f64>,
+    /// The lower convex hull in the force of each speed's line of `p`, braking and traction apart
+    /// (they meet at zero force): what pulsing between two forces of the line draws on average
+    /// ([`PantographMap::relaxed_power`]).
+    hull: Vec<f64>,
+    /// The nodes that end the hull's segment over each cell of `p` (cell `j`: nodes `j`, `j + 1`).
+    segment: Vec<[u8; 2]>,
     storage_off_wire: bool,
     /// The draw at standstill (auxiliaries, idle losses), W.
     standstill_w: f64,
 }
 
 const MAP_NX: usize = 41;
+/// The node of zero force on the chain table's force axis.
+const ZERO: usize = (MAP_NX - 1) / 2;
 const MAP_DV: f64 = 1.0;
+
+/// Where a speed and a wheel force fall in the chain's table: the speed line below and the weight
+/// of the one above, the force cell and the position on the force axis in nodes (0 at full ED
+/// braking, [`ZERO`] at zero force, beyond `MAP_NX - 1` above the traction curve), and the full
+/// traction and ED-brake forces at that speed.
+struct Cell {
+    iv: usize,
+    tv: f64,
+    ix: usize,
+    fx: f64,
+    ft: f64,
+    fb: f64,
+}
+
+/// The wheel force of node `i` of the chain table's force axis, `ft` and `fb` the full traction
+/// and ED-brake forces at its speed, N.
+#[inline]
+fn node_force(i: usize, ft: f64, fb: f64) -> f64 {
+    let x = i as f64 / ZERO as f64 - 1.0;
+    if x >= 0.0 {
+        x * ft
+    } else {
+        x * fb
+    }
+}
+
+/// Whether step `k` runs under a live catenary.
+#[inline]
+fn catenary(g: &SectionGrid, k: usize) -> bool {
+    g.electrified[k] && !g.neutral[k]
+}
+
+/// The vertices of the lower convex hull of the points `(i, y[i])` (ascending; their count),
+/// keeping points within a millionth of the line's largest magnitude above a chord (so that a
+/// hull segment over several nodes means a real gain).
+fn lower_hull(y: &[f64]) -> ([usize; MAP_NX], usize) {
+    let tol = 1e-6 * y.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let (mut h, mut len) = ([0usize; MAP_NX], 0);
+    for (c, &yc) in y.iter().enumerate() {
+        while len >= 2 {
+            let (a, b) = (h[len - 2], h[len - 1]);
+            let chord = y[a] + (yc - y[a]) * (b - a) as f64 / (c - a) as f64;
+            if y[b] > chord + tol {
+                len -= 1;
+            } else {
+                break;
+            }
+        }
+        h[len] = c;
+        len += 1;
+    }
+    (h, len)
+}
 
 impl PantographMap {
     /// From a model compiled without storage; `storage_off_wire`: the train carries storage that
@@ -118,48 +184,119 @@ impl PantographMap {
                 p.push(st.p_out[ch.pantograph]);
             }
         }
-        let standstill_w = p[(MAP_NX - 1) / 2];
-        Ok(PantographMap { vehicle: veh.clone(), dv, nv, p, storage_off_wire, standstill_w })
+        let standstill_w = p[ZERO];
+        let mut hull = p.clone();
+        let mut segment = vec![[0u8; 2]; p.len()];
+        for ((line, out), seg) in p.chunks(MAP_NX).zip(hull.chunks_mut(MAP_NX)).zip(segment.chunks_mut(MAP_NX)) {
+            for side in [0..ZERO + 1, ZERO..MAP_NX] {
+                let at = side.start;
+                let y = &line[side];
+                let (h, len) = lower_hull(y);
+                for w in h[..len].windows(2) {
+                    for i in w[0]..w[1] {
+                        let t = (i - w[0]) as f64 / (w[1] - w[0]) as f64;
+                        out[at + i] = y[w[0]] + t * (y[w[1]] - y[w[0]]);
+                        seg[at + i] = [(at + w[0]) as u8, (at + w[1]) as u8];
+                    }
+                }
+            }
+        }
+        Ok(PantographMap { vehicle: veh.clone(), dv, nv, p, hull, segment, storage_off_wire, standstill_w })
     }
 
     /// Pantograph power at mean speed `v` and wheel force `f` under a catenary.
     pub fn power(&self, v: f64, f: f64) -> f64 {
+        self.interpolate(&self.p, &self.cell(v, f))
+    }
+
+    /// The least average pantograph power at mean speed `v` and wheel force `f` under a catenary,
+    /// pulsing between two forces of the table's line at that speed: its lower convex hull in the
+    /// force, braking and traction apart ([`PantographMap::pulse`]). Where the hull's segment there
+    /// ends beyond the forces `lo..hi` the train can have (the comfort limits, the power off the
+    /// wire), the plain power.
+    pub fn relaxed_power(&self, v: f64, f: f64, (lo, hi): (f64, f64)) -> f64 {
+        let c = self.cell(v, f);
+        let [a, b] = self.segment[c.iv * MAP_NX + c.ix];
+        let [d, e] = self.segment[(c.iv + 1) * MAP_NX + c.ix];
+        let force = |i: u8| node_force(i as usize, c.ft, c.fb);
+        let eps = 1e-9 * (c.ft + c.fb);
+        let within = c.fx <= (MAP_NX - 1) as f64 && force(a.min(d)) >= lo - eps && force(b.max(e)) <= hi + eps;
+        self.interpolate(if within { &self.hull } else { &self.p }, &c)
+    }
+
+    /// Where speed `v` and wheel force `f` fall in the table.
+    #[inline]
+    fn cell(&self, v: f64, f: f64) -> Cell {
         let veh = &self.vehicle;
+        let (ft, fb) = (veh.traction_max(v), veh.ed_brake_max(v));
         let x = if f >= 0.0 {
-            let ft = veh.traction_max(v);
             if ft > 0.0 {
                 f / ft
             } else {
                 0.0
             }
+        } else if fb > 0.0 {
+            (f / fb).max(-1.0)
         } else {
-            let fb = veh.ed_brake_max(v);
-            if fb > 0.0 {
-                (f / fb).max(-1.0)
-            } else {
-                0.0
-            }
+            0.0
         };
-        let fv = (v / self.dv).clamp(0.0, (self.nv - 1) as f64);
-        let iv = (fv as usize).min(self.nv - 2);
-        let tv = fv - iv as f64;
-        let dx = 2.0 / (MAP_NX - 1) as f64;
-        let fx = (x + 1.0) / dx;
+        let fx = (x + 1.0) * ZERO as f64;
         // beyond the traction curve: linear extrapolation of the last cell
         let ix = (fx.max(0.0) as usize).min(MAP_NX - 2);
-        let tx = fx - ix as f64;
-        let at = |i: usize, j: usize| self.p[i * MAP_NX + j];
-        let row = |i: usize| at(i, ix) + tx * (at(i, ix + 1) - at(i, ix));
-        row(iv) + tv * (row(iv + 1) - row(iv))
+        let fv = (v / self.dv).clamp(0.0, (self.nv - 1) as f64);
+        let iv = (fv as usize).min(self.nv - 2);
+        Cell { iv, tv: fv - iv as f64, ix, fx, ft, fb }
     }
 
-    /// Pantograph power of a step with or without a catenary, above the standstill draw. The
+    /// Bilinear interpolation of `table` (laid out as `p`) in cell `c`.
+    #[inline]
+    fn interpolate(&self, table: &[f64], c: &Cell) -> f64 {
+        let tx = c.fx - c.ix as f64;
+        let at = |i: usize, j: usize| table[i * MAP_NX + j];
+        let row = |i: usize| at(i, c.ix) + tx * (at(i, c.ix + 1) - at(i, c.ix));
+        row(c.iv) + c.tv * (row(c.iv + 1) - row(c.iv))
+    }
+
+    /// The two forces to pulse between at speed `v` for the average wheel force `f` under a
+    /// catenary, (lower, higher), N: the ends of the segment of the lower convex hull of the
+    /// table's line at `v` that holds `f`, where the line lies above it there (else `None`).
+    pub fn pulse(&self, v: f64, f: f64) -> Option<(f64, f64)> {
+        let c = self.cell(v, f);
+        let p = self.interpolate(&self.p, &c);
+        if c.fx > (MAP_NX - 1) as f64 || p - self.interpolate(&self.hull, &c) <= 1e-6 * p.abs() {
+            return None;
+        }
+        let (iv, tv, fx) = (c.iv, c.tv, c.fx);
+        let line: [f64; MAP_NX] = std::array::from_fn(|j| self.p[iv * MAP_NX + j] + tv * (self.p[(iv + 1) * MAP_NX + j] - self.p[iv * MAP_NX + j]));
+        let at = if fx < ZERO as f64 { 0 } else { ZERO };
+        let side = &line[at..at + ZERO + 1];
+        let (h, len) = lower_hull(side);
+        let x = fx - at as f64;
+        let w = h[..len].windows(2).find(|w| x <= w[1] as f64)?;
+        if w[1] - w[0] < 2 {
+            return None;
+        }
+        Some((node_force(at + w[0], c.ft, c.fb), node_force(at + w[1], c.ft, c.fb)))
+    }
+
+    /// Pantograph power of a step, above the standstill draw, braking `credited` or not
+    /// ([`PantographMap::credits_braking`]; `relaxed`: pulsing where that draws less, [`PantographMap::relaxed_power`]). The
     /// standstill draw runs the whole scheduled time whatever the driving (a train early at a
     /// station waits there with it), so it is a constant of the problem; counting only what
     /// driving adds keeps the time price positive (else arriving early could look cheaper).
-    fn step_power(&self, v: f64, f: f64, catenary: bool) -> f64 {
-        let p = if catenary || self.storage_off_wire { self.power(v, f) } else { self.power(v, f.max(0.0)) };
+    #[inline]
+    fn step_power(&self, v: f64, f: f64, credited: bool, relaxed: Option<(f64, f64)>) -> f64 {
+        let f = if credited { f } else { f.max(0.0) };
+        let p = match relaxed {
+            Some(within) => self.relaxed_power(v, f, within),
+            None => self.power(v, f),
+        };
         p - self.standstill_w
+    }
+
+    /// Whether braking is credited on step `k` (under a catenary, or off it with storage).
+    fn credits_braking(&self, g: &SectionGrid, k: usize) -> bool {
+        catenary(g, k) || self.storage_off_wire
     }
 
     /// The draw at standstill, W.
@@ -190,12 +327,33 @@ impl StepCost<'_> {
     #[inline]
     #[allow(clippy::too_many_arguments)] // one step's state and grid
     pub fn energy(&self, veh: &Vehicle, g: &SectionGrid, k: usize, v0: f64, v1: f64, ds: f64, dt: f64) -> (f64, f64) {
+        self.energy_as(None, veh, g, k, v0, v1, ds, dt)
+    }
+
+    /// [`StepCost::energy`] where the step may pulse between two forces inside it at the same
+    /// average ([`PantographMap::relaxed_power`]), within the forces of the end speeds
+    /// `lowest..highest` that the step can reach from `v0`: what the DP prices its transitions at,
+    /// the forward pass then driving the pulses ([`pulse`]).
+    #[inline]
+    #[allow(clippy::too_many_arguments)] // one step's state and grid
+    pub fn relaxed_energy(&self, veh: &Vehicle, g: &SectionGrid, k: usize, v0: f64, v1: f64, ds: f64, dt: f64, (lowest, highest): (f64, f64)) -> (f64, f64) {
+        self.energy_as(Some((lowest, highest)), veh, g, k, v0, v1, ds, dt)
+    }
+
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)] // one step's state and grid
+    fn energy_as(&self, reach: Option<(f64, f64)>, veh: &Vehicle, g: &SectionGrid, k: usize, v0: f64, v1: f64, ds: f64, dt: f64) -> (f64, f64) {
         let a = (v1 * v1 - v0 * v0) / (2.0 * ds);
         let vm = 0.5 * (v0 + v1);
         let f: f64 = veh.step_forces(a, vm, g.tunnel[k], g.gradient_permille[k], g.radius[k]).iter().sum();
         let e = match self {
             StepCost::Wheel => f.max(0.0) * ds,
-            StepCost::Pantograph(m) => m.step_power(vm, f, g.electrified[k] && !g.neutral[k]) * dt,
+            StepCost::Pantograph(m) => {
+                // the forces of the end speeds, at the step's mean speed
+                let force = |end: f64| f + veh.mass_eff * ((end * end - v0 * v0) / (2.0 * ds) - a);
+                let within = reach.map(|(lo, hi)| (force(lo), force(hi)));
+                m.step_power(vm, f, m.credits_braking(g, k), within) * dt
+            }
         };
         (e, f)
     }
@@ -208,6 +366,8 @@ struct Reach {
     coast: f64,
     lowest: f64,
     highest: f64,
+    /// The highest before the all-out cap: the end of the forces the train has.
+    top: f64,
 }
 
 /// What step `k` reaches from `v0` before the all-out cap: (coasting, full braking, full traction).
@@ -219,8 +379,8 @@ fn raw_reach(driver: &Driver, g: &SectionGrid, k: usize, v0: f64) -> (f64, f64, 
 
 #[inline]
 fn capped_reach(g: &SectionGrid, u: &[f64], k: usize, (coast, brake, traction): (f64, f64, f64)) -> Reach {
-    let highest = if g.neutral[k] { coast } else { traction }.min(u[k + 1]);
-    Reach { coast, lowest: brake.min(coast), highest }
+    let top = if g.neutral[k] { coast } else { traction };
+    Reach { coast, lowest: brake.min(coast), highest: top.min(u[k + 1]), top }
 }
 
 #[inline]
@@ -247,11 +407,11 @@ fn same_step(g: &SectionGrid, a: usize, b: usize) -> bool {
 /// the fewer forces the states give (a step of `ds` metres from `v` to the next state needs
 /// `v dv / ds` of acceleration): without these levels the energy rose as the grid was refined.
 /// Twenty lie on every force line of the chain's table ([`MAP_NX`]: linear between its lines), so
-/// that between two levels the losses are linear in the force as the table has them. With them
-/// the tests' sections come within 0.01 % of the reference on the planner's grid and on its
-/// halving, but the metro's halving (0.07 % below: its grid converges slowly); with ten, on every
-/// other line, the metro's section was 0.12 % above the reference on the planner's grid (four for
-/// traction only: the regional sections up to 0.15 %), in 0.45-0.9 of the time.
+/// that between two levels the losses are linear in the force as the table has them. With ten,
+/// on every other line, the metro's section was 0.12 % above the reference on the planner's grid
+/// (four for traction only: the regional sections up to 0.15 %), in 0.45-0.9 of the time. The
+/// pulses ([`pulse`]) do not make them redundant: without levels, the regional section was 0.18 %
+/// above the reference, since the speed states alone give forces only in steps of `v dv / ds`.
 const PARTIAL_LEVELS: usize = (MAP_NX - 1) / 2;
 
 /// The least speed that counts as moving where a standstill would be a dead end, m/s.
@@ -506,6 +666,34 @@ fn pure_switch(driver: &Driver, g: &SectionGrid, u: &[f64], k: usize, v: &[f64])
     (before && after).then_some((len, m))
 }
 
+/// Step `k` from `v0` to `v1` pulsed, for the pantograph objective: driven at the higher and then
+/// the lower of the two forces that its average force lies between on the lower convex hull of the
+/// chain's table at its mean speed ([`PantographMap::pulse`]), switching so that the step ends at
+/// `v1` ([`switch_point`]); the lower first where the higher would exceed a limit (a cruise at the
+/// limit). The DP prices its steps so ([`StepCost::relaxed_energy`]): where the
+/// chain is poor at light load, alternating between coasting and its best load draws less than a
+/// steady partial force, and without the pulses inside the steps the grid could only alternate
+/// between whole steps (the energy then fell by 0.03 % with every halving of the step or of the
+/// speed resolution, on the metro). Returns the switch (its distance into the step and its speed).
+fn pulse(driver: &Driver, g: &SectionGrid, u: &[f64], cost: StepCost, k: usize, v0: f64, v1: f64) -> Option<(f64, f64)> {
+    let StepCost::Pantograph(m) = cost else {
+        return None;
+    };
+    let veh = driver.veh;
+    let ds = g.s[k + 1] - g.s[k];
+    let (a, vm) = ((v1 * v1 - v0 * v0) / (2.0 * ds), 0.5 * (v0 + v1));
+    if vm <= 0.0 {
+        return None;
+    }
+    let f: f64 = veh.step_forces(a, vm, g.tunnel[k], g.gradient_permille[k], g.radius[k]).iter().sum();
+    if f < 0.0 && !m.credits_braking(g, k) {
+        return None;
+    }
+    let (lower, higher) = m.pulse(vm, f)?;
+    let accel = |x: f64| a + (x - f) / veh.mass_eff;
+    switch_point(driver, g, u, k, v0, v1, accel(higher), accel(lower)).or_else(|| switch_point(driver, g, u, k, v0, v1, accel(lower), accel(higher)))
+}
+
 /// Where step `k` from `v0` to `v1` switches from the acceleration `first` (squared speed per
 /// metre) to `second` so that it ends at `v1`: the distance into the step and the speed there,
 /// where each part is at least [`SWITCH_MIN`] of the step, within what the train can do, above a
@@ -587,6 +775,7 @@ fn switch_in_steps(
             }
         };
         consider(pure_switch(driver, g, u, k, v));
+        consider(pulse(driver, g, u, cost, k, v0, v1));
         if let Some((a, b)) = between {
             let slope = |w: &[f64]| (w[k + 1] * w[k + 1] - w[k] * w[k]) / (2.0 * ds);
             let (sa, sb) = (slope(a), slope(b));
@@ -689,7 +878,7 @@ impl<'a> Dp<'a> {
         let g = self.grid;
         let n = g.steps();
         let next = self.states(k + 1);
-        let Reach { coast, lowest, highest } = r;
+        let Reach { coast, lowest, highest, .. } = r;
         let hi = highest.min(next[next.len() - 1]);
         if k + 1 == n {
             // the stop: reachable when the brake gets there
@@ -772,10 +961,11 @@ impl<'a> Dp<'a> {
                 } else {
                     raw_reach(self.driver, self.grid, k, v0)
                 };
-                self.transitions(k, v0, capped_reach(self.grid, self.u, k, raw), |v1, at| {
+                let r = capped_reach(self.grid, self.u, k, raw);
+                self.transitions(k, v0, r, |v1, at| {
                     if let Some((j, w)) = at.map(|j| (j, 0.0)).or_else(|| self.locate(k + 1, v1)) {
                         let dt = step_time(ds, v0, v1);
-                        let (e, _) = self.cost.energy(veh, self.grid, k, v0, v1, ds, dt);
+                        let (e, _) = self.cost.relaxed_energy(veh, self.grid, k, v0, v1, ds, dt, (r.lowest, r.top));
                         t_e.push(e as f32);
                         t_dt.push(dt as f32);
                         t_j.push(j as u32);
@@ -856,10 +1046,11 @@ impl<'a> Dp<'a> {
             let v0 = v[k];
             let ds = g.s[k + 1] - g.s[k];
             let mut best = (f64::INFINITY, 0.0);
-            self.transitions(k, v0, reach(self.driver, g, self.u, k, v0), |v1, at| {
+            let r = reach(self.driver, g, self.u, k, v0);
+            self.transitions(k, v0, r, |v1, at| {
                 if let Some((j, w)) = at.map(|j| (j, 0.0)).or_else(|| self.locate(k + 1, v1)) {
                     let dt = step_time(ds, v0, v1);
-                    let (ek, _) = self.cost.energy(veh, g, k, v0, v1, ds, dt);
+                    let (ek, _) = self.cost.relaxed_energy(veh, g, k, v0, v1, ds, dt, (r.lowest, r.top));
                     let val = ek + lambda * dt + self.interp(k + 1, j, w);
                     if val < best.0 {
                         best = (val, v1);
@@ -1711,4 +1902,22 @@ fn splice_to_time(m: Mix) -> Option<Vec<Path>> {
         want -= t - target;
     }
     None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::lower_hull;
+
+    #[test]
+    fn the_lower_hull_drops_the_points_above_its_chords() {
+        // (1, 3) lies above the chord from (0, 0) to (2, 1); (2, 1) below that from (0, 0) to (3, 2)
+        let (h, len) = lower_hull(&[0.0, 3.0, 1.0, 2.0]);
+        assert_eq!(&h[..len], &[0, 2, 3]);
+        // a convex line keeps every point, collinear ones too
+        let (h, len) = lower_hull(&[4.0, 1.0, 0.0, 0.0, 1.0]);
+        assert_eq!(&h[..len], &[0, 1, 2, 3, 4]);
+        // a chain poor at light load: the hull spans from no load to the best load
+        let (h, len) = lower_hull(&[10.0, 30.0, 45.0, 55.0, 80.0]);
+        assert_eq!(&h[..len], &[0, 3, 4]);
+    }
 }

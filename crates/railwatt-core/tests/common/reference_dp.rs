@@ -13,7 +13,7 @@ use railwatt_core::vehicle::Vehicle;
 /// planner's step rules (full traction, coasting, service brake) and the forces of a step.
 /// Returns (time s, wheel traction energy J) at the scheduled time.
 pub fn reference(veh: &Vehicle, k: &railwatt_core::spec::track::TrackSpec, h: f64, m: usize, step_m: f64) -> (f64, f64) {
-    let wheel = |g: &SectionGrid, kk: usize, v0: f64, v1: f64, ds: f64, dt: f64| -> f64 {
+    let wheel = |g: &SectionGrid, kk: usize, v0: f64, v1: f64, ds: f64, dt: f64, _: (f64, f64)| -> f64 {
         let a = (v1 - v0) / dt;
         let f: f64 = veh.step_forces(a, 0.5 * (v0 + v1), g.tunnel[kk], g.gradient_permille[kk], g.radius[kk]).iter().sum();
         f.max(0.0) * ds
@@ -22,7 +22,9 @@ pub fn reference(veh: &Vehicle, k: &railwatt_core::spec::track::TrackSpec, h: f6
 }
 
 /// As [`reference`], with the energy of step `kk` of the grid from `v0` to `v1` over `ds` metres in
-/// `dt` seconds given by `energy` (for another objective), and `levels - 1` more controls each way
+/// `dt` seconds given by `energy` (for another objective; its last argument the least and the
+/// greatest end speed the step can reach from `v0`, the service brake or coasting and full
+/// traction, not capped by the all-out speed), and `levels - 1` more controls each way
 /// (`controls = (m, levels)`): `i / levels` of the way from coasting to full traction and from
 /// coasting to the service brake in squared speed, so at nearly even fractions of the force. An
 /// objective whose cost is not linear in the force (through a chain, tabulated over fractions of
@@ -34,7 +36,7 @@ pub fn reference_with(
     h: f64,
     (m, levels): (usize, usize),
     step_m: f64,
-    energy: impl Fn(&SectionGrid, usize, f64, f64, f64, f64) -> f64,
+    energy: impl Fn(&SectionGrid, usize, f64, f64, f64, f64, (f64, f64)) -> f64,
 ) -> (f64, f64) {
     use railwatt_core::planner::line::Line;
     use railwatt_core::planner::section::{DriveParams, Driver, SectionRun};
@@ -75,10 +77,17 @@ pub fn reference_with(
             (1.0 - w) * j[i] + w * j[i + 1]
         }
     };
-    let step = |kk: usize, v0: f64, v1: f64| -> (f64, f64) {
+    // the least and greatest end speeds from v0, uncapped
+    let span = |kk: usize, v0: f64| -> (f64, f64) {
+        let ds = g.s[kk + 1] - g.s[kk];
+        let coast = d.coast_step(&g, kk, v0, ds);
+        let top = if g.neutral[kk] { coast } else { d.traction_step(&g, kk, v0, ds, f64::INFINITY) };
+        (d.brake_step(&g, kk, v0, ds).min(coast), top)
+    };
+    let step = |kk: usize, v0: f64, v1: f64, reach: (f64, f64)| -> (f64, f64) {
         let ds = g.s[kk + 1] - g.s[kk];
         let dt = 2.0 * ds / (v0 + v1);
-        (energy(&g, kk, v0, v1, ds, dt), dt)
+        (energy(&g, kk, v0, v1, ds, dt, reach), dt)
     };
     let controls = |kk: usize, v0: f64| -> Vec<f64> {
         let ds = g.s[kk + 1] - g.s[kk];
@@ -104,8 +113,9 @@ pub fn reference_with(
         for kk in (0..n).rev() {
             for (i, &v0) in states[kk].iter().enumerate() {
                 let mut best = f64::INFINITY;
+                let reach = span(kk, v0);
                 for v1 in controls(kk, v0) {
-                    let (e, dt) = step(kk, v0, v1);
+                    let (e, dt) = step(kk, v0, v1, reach);
                     best = best.min(e + lam * dt + interp(&j[kk + 1], &states[kk + 1], v1));
                 }
                 j[kk][i] = best;
@@ -114,8 +124,9 @@ pub fn reference_with(
         let (mut v, mut t, mut e) = (0.0, 0.0, 0.0);
         for kk in 0..n {
             let mut best = (f64::INFINITY, 0.0, 0.0, 0.0);
+            let reach = span(kk, v);
             for v1 in controls(kk, v) {
-                let (ek, dt) = step(kk, v, v1);
+                let (ek, dt) = step(kk, v, v1, reach);
                 let val = ek + lam * dt + interp(&j[kk + 1], &states[kk + 1], v1);
                 if val < best.0 {
                     best = (val, v1, ek, dt);
