@@ -479,8 +479,10 @@ fn the_pantograph_objective_matches_the_reference_on_its_grid_and_the_halved_one
         let veh = Vehicle::from_spec(&t.vehicle);
         let cost = StepCost::Pantograph(&map);
         let (tr, er) = reference_dp::reference_with(&veh, &k, 0.05, (12, 20), 5.0, |g, kk, v0, v1, ds, dt, _| cost.energy(&veh, g, kk, v0, v1, ds, dt).0);
-        let (tx, ex) =
-            reference_dp::reference_with(&veh, &k, 0.05, (12, 20), 5.0, |g, kk, v0, v1, ds, dt, r| cost.relaxed_energy(&veh, g, kk, v0, v1, ds, dt, r).0);
+        let (tx, ex) = reference_dp::reference_with(&veh, &k, 0.05, (12, 20), 5.0, |g, kk, v0, v1, ds, dt, (lo, hi)| {
+            let acc = |end: f64| (end * end - v0 * v0) / (2.0 * ds);
+            cost.relaxed_energy(&veh, g, kk, v0, v1, ds, dt, (acc(lo), acc(hi))).0
+        });
         let mut on_grid = None;
         for (step, dv) in [(5.0, 0.05), (2.5, 0.025)] {
             let opts = PlanOptions { mode: Mode::EnergyOptimal, objective: Objective::Pantograph, max_step_m: step, speed_step_mps: dv, ..Default::default() };

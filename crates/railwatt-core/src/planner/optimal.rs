@@ -123,17 +123,7 @@ struct Cell {
 #[inline]
 fn node_force(i: usize, ft: f64, fb: f64) -> f64 {
     let x = i as f64 / ZERO as f64 - 1.0;
-    if x >= 0.0 {
-        x * ft
-    } else {
-        x * fb
-    }
-}
-
-/// Whether step `k` runs under a live catenary.
-#[inline]
-fn catenary(g: &SectionGrid, k: usize) -> bool {
-    g.electrified[k] && !g.neutral[k]
+    x * if x >= 0.0 { ft } else { fb }
 }
 
 /// The vertices of the lower convex hull of the points `(i, y[i])` (ascending; their count),
@@ -205,6 +195,7 @@ impl PantographMap {
     }
 
     /// Pantograph power at mean speed `v` and wheel force `f` under a catenary.
+    #[inline]
     pub fn power(&self, v: f64, f: f64) -> f64 {
         self.interpolate(&self.p, &self.cell(v, f))
     }
@@ -214,13 +205,15 @@ impl PantographMap {
     /// force, braking and traction apart ([`PantographMap::pulse`]). Where the hull's segment there
     /// ends beyond the forces `lo..hi` the train can have (the comfort limits, the power off the
     /// wire), the plain power.
-    pub fn relaxed_power(&self, v: f64, f: f64, (lo, hi): (f64, f64)) -> f64 {
+    #[inline]
+    fn relaxed_power(&self, v: f64, f: f64, (lo, hi): (f64, f64)) -> f64 {
         let c = self.cell(v, f);
         let [a, b] = self.segment[c.iv * MAP_NX + c.ix];
         let [d, e] = self.segment[(c.iv + 1) * MAP_NX + c.ix];
         let force = |i: u8| node_force(i as usize, c.ft, c.fb);
         let eps = 1e-9 * (c.ft + c.fb);
-        let within = c.fx <= (MAP_NX - 1) as f64 && force(a.min(d)) >= lo - eps && force(b.max(e)) <= hi + eps;
+        // without branches: the transitions of a state cross cells of either kind unpredictably
+        let within = (c.fx <= (MAP_NX - 1) as f64) & (force(a.min(d)) >= lo - eps) & (force(b.max(e)) <= hi + eps);
         self.interpolate(if within { &self.hull } else { &self.p }, &c)
     }
 
@@ -260,7 +253,7 @@ impl PantographMap {
     /// The two forces to pulse between at speed `v` for the average wheel force `f` under a
     /// catenary, (lower, higher), N: the ends of the segment of the lower convex hull of the
     /// table's line at `v` that holds `f`, where the line lies above it there (else `None`).
-    pub fn pulse(&self, v: f64, f: f64) -> Option<(f64, f64)> {
+    fn pulse(&self, v: f64, f: f64) -> Option<(f64, f64)> {
         let c = self.cell(v, f);
         let p = self.interpolate(&self.p, &c);
         if c.fx > (MAP_NX - 1) as f64 || p - self.interpolate(&self.hull, &c) <= 1e-6 * p.abs() {
@@ -280,10 +273,11 @@ impl PantographMap {
     }
 
     /// Pantograph power of a step, above the standstill draw, braking `credited` or not
-    /// ([`PantographMap::credits_braking`]; `relaxed`: pulsing where that draws less, [`PantographMap::relaxed_power`]). The
-    /// standstill draw runs the whole scheduled time whatever the driving (a train early at a
-    /// station waits there with it), so it is a constant of the problem; counting only what
-    /// driving adds keeps the time price positive (else arriving early could look cheaper).
+    /// ([`PantographMap::credits_braking`]); with `relaxed` forces the train can have, pulsing
+    /// within them where that draws less ([`PantographMap::relaxed_power`]). The standstill draw
+    /// runs the whole scheduled time whatever the driving (a train early at a station waits there
+    /// with it), so it is a constant of the problem; counting only what driving adds keeps the
+    /// time price positive (else arriving early could look cheaper).
     #[inline]
     fn step_power(&self, v: f64, f: f64, credited: bool, relaxed: Option<(f64, f64)>) -> f64 {
         let f = if credited { f } else { f.max(0.0) };
@@ -295,8 +289,9 @@ impl PantographMap {
     }
 
     /// Whether braking is credited on step `k` (under a catenary, or off it with storage).
+    #[inline]
     fn credits_braking(&self, g: &SectionGrid, k: usize) -> bool {
-        catenary(g, k) || self.storage_off_wire
+        (g.electrified[k] && !g.neutral[k]) || self.storage_off_wire
     }
 
     /// The draw at standstill, W.
@@ -331,28 +326,27 @@ impl StepCost<'_> {
     }
 
     /// [`StepCost::energy`] where the step may pulse between two forces inside it at the same
-    /// average ([`PantographMap::relaxed_power`]), within the forces of the end speeds
-    /// `lowest..highest` that the step can reach from `v0`: what the DP prices its transitions at,
-    /// the forward pass then driving the pulses ([`pulse`]).
+    /// average ([`PantographMap::relaxed_power`]), within the least and the greatest acceleration
+    /// `within` that the step can have from `v0` (m/s^2, at its mean speed): what the DP prices its
+    /// transitions at, the forward pass then driving the pulses ([`pulse`]).
     #[inline]
     #[allow(clippy::too_many_arguments)] // one step's state and grid
-    pub fn relaxed_energy(&self, veh: &Vehicle, g: &SectionGrid, k: usize, v0: f64, v1: f64, ds: f64, dt: f64, (lowest, highest): (f64, f64)) -> (f64, f64) {
-        self.energy_as(Some((lowest, highest)), veh, g, k, v0, v1, ds, dt)
+    pub fn relaxed_energy(&self, veh: &Vehicle, g: &SectionGrid, k: usize, v0: f64, v1: f64, ds: f64, dt: f64, within: (f64, f64)) -> (f64, f64) {
+        self.energy_as(Some(within), veh, g, k, v0, v1, ds, dt)
     }
 
     #[inline(always)]
     #[allow(clippy::too_many_arguments)] // one step's state and grid
-    fn energy_as(&self, reach: Option<(f64, f64)>, veh: &Vehicle, g: &SectionGrid, k: usize, v0: f64, v1: f64, ds: f64, dt: f64) -> (f64, f64) {
+    fn energy_as(&self, within: Option<(f64, f64)>, veh: &Vehicle, g: &SectionGrid, k: usize, v0: f64, v1: f64, ds: f64, dt: f64) -> (f64, f64) {
         let a = (v1 * v1 - v0 * v0) / (2.0 * ds);
         let vm = 0.5 * (v0 + v1);
         let f: f64 = veh.step_forces(a, vm, g.tunnel[k], g.gradient_permille[k], g.radius[k]).iter().sum();
         let e = match self {
             StepCost::Wheel => f.max(0.0) * ds,
             StepCost::Pantograph(m) => {
-                // the forces of the end speeds, at the step's mean speed
-                let force = |end: f64| f + veh.mass_eff * ((end * end - v0 * v0) / (2.0 * ds) - a);
-                let within = reach.map(|(lo, hi)| (force(lo), force(hi)));
-                m.step_power(vm, f, m.credits_braking(g, k), within) * dt
+                // the forces of those accelerations
+                let forces = within.map(|(lo, hi)| (f + veh.mass_eff * (lo - a), f + veh.mass_eff * (hi - a)));
+                m.step_power(vm, f, m.credits_braking(g, k), forces) * dt
             }
         };
         (e, f)
@@ -368,6 +362,16 @@ struct Reach {
     highest: f64,
     /// The highest before the all-out cap: the end of the forces the train has.
     top: f64,
+}
+
+impl Reach {
+    /// The least and the greatest acceleration of a step of `ds` metres from `v0` (m/s^2): the
+    /// lowest and the top end speed.
+    #[inline]
+    fn accelerations(&self, v0: f64, ds: f64) -> (f64, f64) {
+        let acc = |end: f64| (end * end - v0 * v0) / (2.0 * ds);
+        (acc(self.lowest), acc(self.top))
+    }
 }
 
 /// What step `k` reaches from `v0` before the all-out cap: (coasting, full braking, full traction).
@@ -670,11 +674,11 @@ fn pure_switch(driver: &Driver, g: &SectionGrid, u: &[f64], k: usize, v: &[f64])
 /// the lower of the two forces that its average force lies between on the lower convex hull of the
 /// chain's table at its mean speed ([`PantographMap::pulse`]), switching so that the step ends at
 /// `v1` ([`switch_point`]); the lower first where the higher would exceed a limit (a cruise at the
-/// limit). The DP prices its steps so ([`StepCost::relaxed_energy`]): where the
-/// chain is poor at light load, alternating between coasting and its best load draws less than a
-/// steady partial force, and without the pulses inside the steps the grid could only alternate
-/// between whole steps (the energy then fell by 0.03 % with every halving of the step or of the
-/// speed resolution, on the metro). Returns the switch (its distance into the step and its speed).
+/// limit). The DP prices its steps so ([`StepCost::relaxed_energy`]): where the chain is poor at
+/// light load, alternating between coasting and its best load draws less than a steady partial
+/// force, and without the pulses inside the steps the grid could only alternate between whole
+/// steps (the energy then fell by 0.03 % with every halving of the step or of the speed
+/// resolution, on the metro). Returns the switch (its distance into the step and its speed).
 fn pulse(driver: &Driver, g: &SectionGrid, u: &[f64], cost: StepCost, k: usize, v0: f64, v1: f64) -> Option<(f64, f64)> {
     let StepCost::Pantograph(m) = cost else {
         return None;
@@ -962,10 +966,11 @@ impl<'a> Dp<'a> {
                     raw_reach(self.driver, self.grid, k, v0)
                 };
                 let r = capped_reach(self.grid, self.u, k, raw);
+                let within = r.accelerations(v0, ds);
                 self.transitions(k, v0, r, |v1, at| {
                     if let Some((j, w)) = at.map(|j| (j, 0.0)).or_else(|| self.locate(k + 1, v1)) {
                         let dt = step_time(ds, v0, v1);
-                        let (e, _) = self.cost.relaxed_energy(veh, self.grid, k, v0, v1, ds, dt, (r.lowest, r.top));
+                        let (e, _) = self.cost.relaxed_energy(veh, self.grid, k, v0, v1, ds, dt, within);
                         t_e.push(e as f32);
                         t_dt.push(dt as f32);
                         t_j.push(j as u32);
@@ -1047,10 +1052,11 @@ impl<'a> Dp<'a> {
             let ds = g.s[k + 1] - g.s[k];
             let mut best = (f64::INFINITY, 0.0);
             let r = reach(self.driver, g, self.u, k, v0);
+            let within = r.accelerations(v0, ds);
             self.transitions(k, v0, r, |v1, at| {
                 if let Some((j, w)) = at.map(|j| (j, 0.0)).or_else(|| self.locate(k + 1, v1)) {
                     let dt = step_time(ds, v0, v1);
-                    let (ek, _) = self.cost.relaxed_energy(veh, g, k, v0, v1, ds, dt, (r.lowest, r.top));
+                    let (ek, _) = self.cost.relaxed_energy(veh, g, k, v0, v1, ds, dt, within);
                     let val = ek + lambda * dt + self.interp(k + 1, j, w);
                     if val < best.0 {
                         best = (val, v1);
