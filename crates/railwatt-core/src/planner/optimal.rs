@@ -208,12 +208,10 @@ impl PantographMap {
     #[inline]
     fn relaxed_power(&self, v: f64, f: f64, (lo, hi): (f64, f64)) -> f64 {
         let c = self.cell(v, f);
-        let [a, b] = self.segment[c.iv * MAP_NX + c.ix];
-        let [d, e] = self.segment[(c.iv + 1) * MAP_NX + c.ix];
-        let force = |i: u8| node_force(i as usize, c.ft, c.fb);
+        let (first, last) = self.span(&c);
         let eps = 1e-9 * (c.ft + c.fb);
         // without branches: the transitions of a state cross cells of either kind unpredictably
-        let within = (c.fx <= (MAP_NX - 1) as f64) & (force(a.min(d)) >= lo - eps) & (force(b.max(e)) <= hi + eps);
+        let within = (c.fx <= (MAP_NX - 1) as f64) & (node_force(first, c.ft, c.fb) >= lo - eps) & (node_force(last, c.ft, c.fb) <= hi + eps);
         self.interpolate(if within { &self.hull } else { &self.p }, &c)
     }
 
@@ -251,25 +249,26 @@ impl PantographMap {
     }
 
     /// The two forces to pulse between at speed `v` for the average wheel force `f` under a
-    /// catenary, (lower, higher), N: the ends of the segment of the lower convex hull of the
-    /// table's line at `v` that holds `f`, where the line lies above it there (else `None`).
+    /// catenary, (lower, higher), N: the ends of the hull's segments that hold `f` on the table's
+    /// lines either side of `v` ([`PantographMap::span`], the same that price the pulse in
+    /// [`PantographMap::relaxed_power`]), where the table lies above its hull there (else `None`).
     fn pulse(&self, v: f64, f: f64) -> Option<(f64, f64)> {
         let c = self.cell(v, f);
         let p = self.interpolate(&self.p, &c);
-        if c.fx > (MAP_NX - 1) as f64 || p - self.interpolate(&self.hull, &c) <= 1e-6 * p.abs() {
+        let (first, last) = self.span(&c);
+        if c.fx > (MAP_NX - 1) as f64 || last - first < 2 || p - self.interpolate(&self.hull, &c) <= 1e-6 * p.abs() {
             return None;
         }
-        let (iv, tv, fx) = (c.iv, c.tv, c.fx);
-        let line: [f64; MAP_NX] = std::array::from_fn(|j| self.p[iv * MAP_NX + j] + tv * (self.p[(iv + 1) * MAP_NX + j] - self.p[iv * MAP_NX + j]));
-        let at = if fx < ZERO as f64 { 0 } else { ZERO };
-        let side = &line[at..at + ZERO + 1];
-        let (h, len) = lower_hull(side);
-        let x = fx - at as f64;
-        let w = h[..len].windows(2).find(|w| x <= w[1] as f64)?;
-        if w[1] - w[0] < 2 {
-            return None;
-        }
-        Some((node_force(at + w[0], c.ft, c.fb), node_force(at + w[1], c.ft, c.fb)))
+        Some((node_force(first, c.ft, c.fb), node_force(last, c.ft, c.fb)))
+    }
+
+    /// The nodes that end the hull's segments over cell `c` on its two speed lines, the outer of
+    /// each: the forces a pulse there is driven between.
+    #[inline]
+    fn span(&self, c: &Cell) -> (usize, usize) {
+        let [a, b] = self.segment[c.iv * MAP_NX + c.ix];
+        let [d, e] = self.segment[(c.iv + 1) * MAP_NX + c.ix];
+        (a.min(d) as usize, b.max(e) as usize)
     }
 
     /// Pantograph power of a step, above the standstill draw, braking `credited` or not
