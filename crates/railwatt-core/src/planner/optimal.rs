@@ -472,6 +472,63 @@ fn feasible(driver: &Driver, g: &SectionGrid, u: &[f64], lo: &[f64], hi: &[f64])
     (a, b)
 }
 
+/// One transition of the DP's table. Energy and time in single precision: they only rank the
+/// choices of the backward pass (the forward pass recomputes the chosen steps in double
+/// precision), and half the memory traffic is the cost of a pass. Its four fields side by side,
+/// since the pass reads them together.
+#[derive(Clone, Copy)]
+struct Transition {
+    e: f32,
+    dt: f32,
+    /// Lower neighbour state at the next point and the weight of the upper one.
+    j: u32,
+    w: f32,
+}
+
+/// What the steps of one kind ([`same_step`]) reach from one multiple of the speed step, and what
+/// they cost to each end speed met so far (its bits, energy and time, as [`Transition`] keeps
+/// them): a run of such steps, most of a section, then computes each once. Bit for bit what the
+/// step computes, since a step's cost depends on its kind, start and end speed alone.
+#[derive(Default)]
+struct Alike {
+    reach: Option<(f64, f64, f64)>,
+    costs: Vec<(u64, f32, f32)>,
+}
+
+/// At most this many end speeds are kept per start speed: the usual ones number a dozen, or four
+/// dozen with the pantograph's levels; the cap bounds the search where caps that move from step to
+/// step make every end speed new.
+const ALIKE_COSTS: usize = 96;
+
+impl Alike {
+    fn clear(&mut self) {
+        self.reach = None;
+        self.costs.clear();
+    }
+
+    /// The cost to `v1` from what is kept, else `cost()` (then kept). The end speeds come in the
+    /// same order from step to step, so the search starts at `next`, where the last one ended.
+    #[inline]
+    fn cost(&mut self, next: &mut usize, v1: f64, cost: impl FnOnce() -> (f32, f32)) -> (f32, f32) {
+        let bits = v1.to_bits();
+        let costs = &mut self.costs;
+        let found = match costs.get(*next) {
+            Some(c) if c.0 == bits => Some(*next),
+            _ => costs.iter().position(|c| c.0 == bits),
+        };
+        if let Some(i) = found {
+            *next = i + 1;
+            return (costs[i].1, costs[i].2);
+        }
+        let (e, dt) = cost();
+        if costs.len() < ALIKE_COSTS {
+            costs.push((bits, e, dt));
+            *next = costs.len();
+        }
+        (e, dt)
+    }
+}
+
 /// A section prepared for the DP at one resolution: its speed states, and the transitions of each
 /// state with their energies and times (independent of `lambda`).
 struct Dp<'a> {
@@ -484,16 +541,11 @@ struct Dp<'a> {
     first: Vec<usize>,
     speed: Vec<f64>,
     dv: f64,
-    /// Transitions of state `s`: `t_first[s]..t_first[s + 1]`.
+    /// Transitions of state `s`: `table[t_first[s]..t_first[s + 1]]`, those that end on a state
+    /// first, those between two from `t_between[s]` on (the pass interpolates only these).
     t_first: Vec<usize>,
-    /// Energy and time of each transition, in single precision: they only rank the choices of the
-    /// backward pass (the forward pass recomputes the chosen steps in double precision), and half
-    /// the memory traffic is the cost of a pass.
-    t_e: Vec<f32>,
-    t_dt: Vec<f32>,
-    /// Lower neighbour state at the next point and the weight of the upper one.
-    t_j: Vec<u32>,
-    t_w: Vec<f32>,
+    t_between: Vec<usize>,
+    table: Vec<Transition>,
     /// Cost-to-go of every state for the last `lambda`.
     j: Vec<f64>,
     /// Whether the forward pass switches inside the steps where the drive changes
@@ -821,22 +873,7 @@ impl<'a> Dp<'a> {
             }
         }
         first.push(speed.len());
-        let mut dp = Dp {
-            driver,
-            grid,
-            u,
-            cost,
-            first,
-            speed,
-            dv,
-            t_first: Vec::new(),
-            t_e: Vec::new(),
-            t_dt: Vec::new(),
-            t_j: Vec::new(),
-            t_w: Vec::new(),
-            j: Vec::new(),
-            switch: true,
-        };
+        let mut dp = Dp { driver, grid, u, cost, first, speed, dv, t_first: Vec::new(), t_between: Vec::new(), table: Vec::new(), j: Vec::new(), switch: true };
         dp.tabulate();
         dp
     }
@@ -936,56 +973,72 @@ impl<'a> Dp<'a> {
         let veh = self.driver.veh;
         let total = self.speed.len();
         self.t_first = Vec::with_capacity(total + 1);
-        // about 9 transitions a state at 5 m and 0.05 m/s (more at low speeds and with the
-        // pantograph's levels): room for that, so that the vectors rarely grow and copy
-        let guess = 10 * total;
-        let mut t_e = Vec::with_capacity(guess);
-        let mut t_dt = Vec::with_capacity(guess);
-        let mut t_j = Vec::with_capacity(guess);
-        let mut t_w = Vec::with_capacity(guess);
-        // what a step reaches from each multiple of `dv`, kept while the steps stay alike (most of
-        // a section: equal steps on one gradient)
-        let mut cache: Vec<Option<(f64, f64, f64)>> = Vec::new();
+        self.t_between = Vec::with_capacity(total);
+        // room for the transitions a state has at 5 m and 0.05 m/s (about 9, and the pantograph's
+        // levels), so that the table rarely grows and copies
+        let per_state = match self.cost {
+            StepCost::Wheel => 10,
+            StepCost::Pantograph(_) => 10 + 2 * PARTIAL_LEVELS,
+        };
+        let mut table = Vec::with_capacity(per_state * total);
+        let mut between = Vec::new();
+        // what a step reaches and costs from each multiple of `dv`, kept while the steps stay
+        // alike (most of a section: equal steps on one gradient)
+        let mut alike: Vec<Alike> = Vec::new();
         for k in 0..n {
             let ds = self.grid.s[k + 1] - self.grid.s[k];
             if k == 0 || !same_step(self.grid, k, k - 1) {
-                cache.iter_mut().for_each(|c| *c = None);
+                alike.iter_mut().for_each(Alike::clear);
             }
             for s in self.first[k]..self.first[k + 1] {
-                self.t_first.push(t_e.len());
+                self.t_first.push(table.len());
                 let v0 = self.speed[s];
                 let i = (v0 / self.dv).round();
-                let raw = if (v0 - i * self.dv).abs() <= 1e-12 * (1.0 + v0) {
+                let (raw, mut kept) = if (v0 - i * self.dv).abs() <= 1e-12 * (1.0 + v0) {
+                    let exact = v0 == i * self.dv;
                     let i = i as usize;
-                    if cache.len() <= i {
-                        cache.resize(i + 1, None);
+                    if alike.len() <= i {
+                        alike.resize_with(i + 1, Alike::default);
                     }
-                    *cache[i].get_or_insert_with(|| raw_reach(self.driver, self.grid, k, v0))
+                    let a = &mut alike[i];
+                    let raw = *a.reach.get_or_insert_with(|| raw_reach(self.driver, self.grid, k, v0));
+                    // the costs only from the multiple itself: a bound a hair off it costs a
+                    // hair differently
+                    (raw, exact.then_some(a))
                 } else {
-                    raw_reach(self.driver, self.grid, k, v0)
+                    (raw_reach(self.driver, self.grid, k, v0), None)
                 };
                 let r = capped_reach(self.grid, self.u, k, raw);
                 let within = r.accelerations(v0, ds);
+                let mut next = 0;
                 self.transitions(k, v0, r, |v1, at| {
                     if let Some((j, w)) = at.map(|j| (j, 0.0)).or_else(|| self.locate(k + 1, v1)) {
-                        let dt = step_time(ds, v0, v1);
-                        let (e, _) = self.cost.relaxed_energy(veh, self.grid, k, v0, v1, ds, dt, within);
-                        t_e.push(e as f32);
-                        t_dt.push(dt as f32);
-                        t_j.push(j as u32);
-                        t_w.push(w as f32);
+                        let cost = || {
+                            let dt = step_time(ds, v0, v1);
+                            let (e, _) = self.cost.relaxed_energy(veh, self.grid, k, v0, v1, ds, dt, within);
+                            (e as f32, dt as f32)
+                        };
+                        let (e, dt) = match kept.as_deref_mut() {
+                            Some(a) => a.cost(&mut next, v1, cost),
+                            None => cost(),
+                        };
+                        let t = Transition { e, dt, j: j as u32, w: w as f32 };
+                        if t.w > 0.0 {
+                            between.push(t);
+                        } else {
+                            table.push(t);
+                        }
                     }
                 });
+                self.t_between.push(table.len());
+                table.append(&mut between);
             }
         }
         // the last point's single state has no transitions
         while self.t_first.len() <= total {
-            self.t_first.push(t_e.len());
+            self.t_first.push(table.len());
         }
-        self.t_e = t_e;
-        self.t_dt = t_dt;
-        self.t_j = t_j;
-        self.t_w = t_w;
+        self.table = table;
         self.j = vec![f64::INFINITY; total];
     }
 
@@ -1027,11 +1080,12 @@ impl<'a> Dp<'a> {
         for k in (0..n).rev() {
             for s in self.first[k]..self.first[k + 1] {
                 let mut best = f64::INFINITY;
-                for t in self.t_first[s]..self.t_first[s + 1] {
-                    let v = self.t_e[t] as f64 + lambda * self.t_dt[t] as f64 + self.interp(k + 1, self.t_j[t] as usize, self.t_w[t] as f64);
-                    if v < best {
-                        best = v;
-                    }
+                let (a, m, b) = (self.t_first[s], self.t_between[s], self.t_first[s + 1]);
+                for t in &self.table[a..m] {
+                    best = best.min(t.e as f64 + lambda * t.dt as f64 + self.j[t.j as usize]);
+                }
+                for t in &self.table[m..b] {
+                    best = best.min(t.e as f64 + lambda * t.dt as f64 + self.interp(k + 1, t.j as usize, t.w as f64));
                 }
                 self.j[s] = best;
             }
@@ -1911,7 +1965,40 @@ fn splice_to_time(m: Mix) -> Option<Vec<Path>> {
 
 #[cfg(test)]
 mod tests {
-    use super::lower_hull;
+    use super::{lower_hull, Alike, ALIKE_COSTS};
+
+    #[test]
+    fn a_kept_cost_is_the_one_computed_for_that_end_speed() {
+        let mut a = Alike::default();
+        // the cost of an end speed, and how often one is computed
+        let computed = std::cell::Cell::new(0);
+        let cost = |a: &mut Alike, next: &mut usize, v1: f64| {
+            a.cost(next, v1, || {
+                computed.set(computed.get() + 1);
+                (v1 as f32 * 2.0, v1 as f32 + 1.0)
+            })
+        };
+        let mut next = 0;
+        for v1 in [1.0, 2.0, 3.0] {
+            assert_eq!(cost(&mut a, &mut next, v1), (2.0 * v1 as f32, v1 as f32 + 1.0));
+        }
+        // the next step: the same speeds in order, one out of order, one new, one nearly equal
+        let mut next = 0;
+        for v1 in [1.0, 3.0, 2.0, 4.0, 2.0 + 1e-15] {
+            assert_eq!(cost(&mut a, &mut next, v1), (2.0 * v1 as f32, v1 as f32 + 1.0));
+        }
+        assert_eq!(computed.get(), 5);
+        // beyond the cap, costs are computed and not kept
+        let mut next = 0;
+        for i in 0..2 * ALIKE_COSTS {
+            let v1 = 10.0 + i as f64;
+            assert_eq!(cost(&mut a, &mut next, v1), (2.0 * v1 as f32, v1 as f32 + 1.0));
+        }
+        assert_eq!(a.costs.len(), ALIKE_COSTS);
+        assert_eq!(computed.get(), 5 + 2 * ALIKE_COSTS);
+        a.clear();
+        assert!(a.costs.is_empty() && a.reach.is_none());
+    }
 
     #[test]
     fn the_lower_hull_drops_the_points_above_its_chords() {
