@@ -485,6 +485,24 @@ struct Transition {
     w: f32,
 }
 
+/// The transitions of the states of points `k0..k1` (states from `s0` on): those of state
+/// `s0 + l` are `table[t_first[l]..t_first[l + 1]]`, those that end on a state first, those
+/// between two from `t_between[l]` on (the pass interpolates only these).
+struct Chunk {
+    k0: usize,
+    k1: usize,
+    s0: usize,
+    t_first: Vec<u32>,
+    t_between: Vec<u32>,
+    table: Vec<Transition>,
+}
+
+/// The points of a [`Chunk`], built apart and in parallel: each chunk starts what it keeps of its
+/// alike steps ([`Alike`]) afresh, which costs about one step's pricing in a hundred at this
+/// length, and short sections still give two cores work (the family's planning times were the
+/// same with 512 within the machine's noise).
+const CHUNK_POINTS: usize = 128;
+
 /// What the steps of one kind ([`same_step`]) reach from one multiple of the speed step, and what
 /// they cost to each end speed met so far (its bits, energy and time, as [`Transition`] keeps
 /// them): a run of such steps, most of a section, then computes each once. Bit for bit what the
@@ -541,11 +559,8 @@ struct Dp<'a> {
     first: Vec<usize>,
     speed: Vec<f64>,
     dv: f64,
-    /// Transitions of state `s`: `table[t_first[s]..t_first[s + 1]]`, those that end on a state
-    /// first, those between two from `t_between[s]` on (the pass interpolates only these).
-    t_first: Vec<usize>,
-    t_between: Vec<usize>,
-    table: Vec<Transition>,
+    /// The transitions of every state, in runs of points ([`Chunk`]).
+    chunks: Vec<Chunk>,
     /// Cost-to-go of every state for the last `lambda`.
     j: Vec<f64>,
     /// Whether the forward pass switches inside the steps where the drive changes
@@ -873,7 +888,7 @@ impl<'a> Dp<'a> {
             }
         }
         first.push(speed.len());
-        let mut dp = Dp { driver, grid, u, cost, first, speed, dv, t_first: Vec::new(), t_between: Vec::new(), table: Vec::new(), j: Vec::new(), switch: true };
+        let mut dp = Dp { driver, grid, u, cost, first, speed, dv, chunks: Vec::new(), j: Vec::new(), switch: true };
         dp.tabulate();
         dp
     }
@@ -967,44 +982,52 @@ impl<'a> Dp<'a> {
         }
     }
 
-    /// Stores the transitions of every state (they do not depend on `lambda`).
+    /// Stores the transitions of every state (they do not depend on `lambda`): runs of
+    /// [`CHUNK_POINTS`] points apart, in parallel.
     fn tabulate(&mut self) {
+        use rayon::prelude::*;
         let n = self.grid.steps();
+        let runs: Vec<usize> = (0..n).step_by(CHUNK_POINTS).collect();
+        let chunks = runs.into_par_iter().map(|k0| self.chunk(k0, (k0 + CHUNK_POINTS).min(n))).collect();
+        self.chunks = chunks;
+        self.j = vec![f64::INFINITY; self.speed.len()];
+    }
+
+    /// The transitions of the states of points `k0..k1`.
+    fn chunk(&self, k0: usize, k1: usize) -> Chunk {
         let veh = self.driver.veh;
-        let total = self.speed.len();
-        self.t_first = Vec::with_capacity(total + 1);
-        self.t_between = Vec::with_capacity(total);
+        let (s0, s1) = (self.first[k0], self.first[k1]);
+        let states = s1 - s0;
         // room for the transitions a state has at 5 m and 0.05 m/s (about 9, and the pantograph's
         // levels), so that the table rarely grows and copies
         let per_state = match self.cost {
             StepCost::Wheel => 10,
             StepCost::Pantograph(_) => 10 + 2 * PARTIAL_LEVELS,
         };
-        let mut table = Vec::with_capacity(per_state * total);
+        let mut c =
+            Chunk { k0, k1, s0, t_first: Vec::with_capacity(states + 1), t_between: Vec::with_capacity(states), table: Vec::with_capacity(per_state * states) };
         let mut between = Vec::new();
         // what a step reaches and costs from each multiple of `dv`, kept while the steps stay
         // alike (most of a section: equal steps on one gradient)
         let mut alike: Vec<Alike> = Vec::new();
-        for k in 0..n {
+        for k in k0..k1 {
             let ds = self.grid.s[k + 1] - self.grid.s[k];
-            if k == 0 || !same_step(self.grid, k, k - 1) {
+            if k == k0 || !same_step(self.grid, k, k - 1) {
                 alike.iter_mut().for_each(Alike::clear);
             }
             for s in self.first[k]..self.first[k + 1] {
-                self.t_first.push(table.len());
+                c.t_first.push(c.table.len() as u32);
                 let v0 = self.speed[s];
                 let i = (v0 / self.dv).round();
-                let (raw, mut kept) = if (v0 - i * self.dv).abs() <= 1e-12 * (1.0 + v0) {
-                    let exact = v0 == i * self.dv;
+                // only the multiple itself: a bound a hair off it reaches and costs a hair
+                // differently (and what is kept is the same however the points are run)
+                let (raw, mut kept) = if v0 == i * self.dv {
                     let i = i as usize;
                     if alike.len() <= i {
                         alike.resize_with(i + 1, Alike::default);
                     }
                     let a = &mut alike[i];
-                    let raw = *a.reach.get_or_insert_with(|| raw_reach(self.driver, self.grid, k, v0));
-                    // the costs only from the multiple itself: a bound a hair off it costs a
-                    // hair differently
-                    (raw, exact.then_some(a))
+                    (*a.reach.get_or_insert_with(|| raw_reach(self.driver, self.grid, k, v0)), Some(a))
                 } else {
                     (raw_reach(self.driver, self.grid, k, v0), None)
                 };
@@ -1026,20 +1049,16 @@ impl<'a> Dp<'a> {
                         if t.w > 0.0 {
                             between.push(t);
                         } else {
-                            table.push(t);
+                            c.table.push(t);
                         }
                     }
                 });
-                self.t_between.push(table.len());
-                table.append(&mut between);
+                c.t_between.push(c.table.len() as u32);
+                c.table.append(&mut between);
             }
         }
-        // the last point's single state has no transitions
-        while self.t_first.len() <= total {
-            self.t_first.push(table.len());
-        }
-        self.table = table;
-        self.j = vec![f64::INFINITY; total];
+        c.t_first.push(c.table.len() as u32);
+        c
     }
 
     /// The cost-to-go at point `k` between its states `j` and `j + 1`, `w` the weight of `j + 1`
@@ -1077,17 +1096,20 @@ impl<'a> Dp<'a> {
         let n = self.grid.steps();
         let last = self.first[n];
         self.j[last] = 0.0;
-        for k in (0..n).rev() {
-            for s in self.first[k]..self.first[k + 1] {
-                let mut best = f64::INFINITY;
-                let (a, m, b) = (self.t_first[s], self.t_between[s], self.t_first[s + 1]);
-                for t in &self.table[a..m] {
-                    best = best.min(t.e as f64 + lambda * t.dt as f64 + self.j[t.j as usize]);
+        for c in self.chunks.iter().rev() {
+            for k in (c.k0..c.k1).rev() {
+                for s in self.first[k]..self.first[k + 1] {
+                    let mut best = f64::INFINITY;
+                    let l = s - c.s0;
+                    let (a, m, b) = (c.t_first[l] as usize, c.t_between[l] as usize, c.t_first[l + 1] as usize);
+                    for t in &c.table[a..m] {
+                        best = best.min(t.e as f64 + lambda * t.dt as f64 + self.j[t.j as usize]);
+                    }
+                    for t in &c.table[m..b] {
+                        best = best.min(t.e as f64 + lambda * t.dt as f64 + self.interp(k + 1, t.j as usize, t.w as f64));
+                    }
+                    self.j[s] = best;
                 }
-                for t in &self.table[m..b] {
-                    best = best.min(t.e as f64 + lambda * t.dt as f64 + self.interp(k + 1, t.j as usize, t.w as f64));
-                }
-                self.j[s] = best;
             }
         }
     }
