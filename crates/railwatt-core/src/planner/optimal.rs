@@ -504,14 +504,29 @@ struct Chunk {
 const CHUNK_POINTS: usize = 128;
 
 /// What the steps of one kind ([`same_step`]) reach from one multiple of the speed step, and what
-/// they cost to each end speed met so far (its bits, energy and time, as [`Transition`] keeps
-/// them): a run of such steps, most of a section, then computes each once. Bit for bit what the
-/// step computes, since a step's cost depends on its kind, start and end speed alone.
+/// they cost to each end speed met so far ([`Kept`]): a run of such steps, most of a section, then
+/// computes each once. Bit for bit what the step computes, since a step's cost depends on its
+/// kind, start and end speed alone.
 #[derive(Default)]
 struct Alike {
     reach: Option<(f64, f64, f64)>,
-    costs: Vec<(u64, f32, f32)>,
+    costs: Vec<Kept>,
 }
+
+/// A step's cost to one end speed (its bits), as [`Transition`] keeps it, and where that speed
+/// lies between two multiples of the speed step: the lower one's index and the weight of the
+/// upper ([`Multiples`]; [`NO_CELL`] where it lies elsewhere).
+#[derive(Clone, Copy)]
+struct Kept {
+    v1: u64,
+    e: f32,
+    dt: f32,
+    cell: u32,
+    w: f32,
+}
+
+/// [`Kept::cell`] of an end speed not strictly between two multiples of the speed step.
+const NO_CELL: u32 = u32::MAX;
 
 /// At most this many end speeds are kept per start speed: the usual ones number a dozen, or four
 /// dozen with the pantograph's levels; the cap bounds the search where caps that move from step to
@@ -524,26 +539,56 @@ impl Alike {
         self.costs.clear();
     }
 
-    /// The cost to `v1` from what is kept, else `cost()` (then kept). The end speeds come in the
-    /// same order from step to step, so the search starts at `next`, where the last one ended.
+    /// What is kept for `v1`. The end speeds come in the same order from step to step, so the
+    /// search starts at `next`, where the last one ended.
     #[inline]
-    fn cost(&mut self, next: &mut usize, v1: f64, cost: impl FnOnce() -> (f32, f32)) -> (f32, f32) {
+    fn find(&self, next: &mut usize, v1: f64) -> Option<Kept> {
         let bits = v1.to_bits();
-        let costs = &mut self.costs;
-        let found = match costs.get(*next) {
-            Some(c) if c.0 == bits => Some(*next),
-            _ => costs.iter().position(|c| c.0 == bits),
+        let i = match self.costs.get(*next) {
+            Some(c) if c.v1 == bits => *next,
+            _ => self.costs.iter().position(|c| c.v1 == bits)?,
         };
-        if let Some(i) = found {
-            *next = i + 1;
-            return (costs[i].1, costs[i].2);
+        *next = i + 1;
+        Some(self.costs[i])
+    }
+
+    /// Keeps `k` (up to [`ALIKE_COSTS`]).
+    fn keep(&mut self, next: &mut usize, k: Kept) {
+        if self.costs.len() < ALIKE_COSTS {
+            self.costs.push(k);
+            *next = self.costs.len();
         }
-        let (e, dt) = cost();
-        if costs.len() < ALIKE_COSTS {
-            costs.push((bits, e, dt));
-            *next = costs.len();
-        }
-        (e, dt)
+    }
+}
+
+/// The multiples of the speed step among a point's states: the states between its two bounds
+/// (`base` on) are the multiples `lo..=hi`, one after the other.
+struct Multiples {
+    base: usize,
+    lo: u32,
+    hi: u32,
+}
+
+impl Multiples {
+    /// Those of point `k` of `dp`; `None` with fewer than two.
+    fn of(dp: &Dp, k: usize) -> Option<Multiples> {
+        let sp = dp.states(k);
+        let inner = sp.len().checked_sub(2).filter(|&m| m >= 2)?;
+        let lo = (sp[1] / dp.dv).round() as u32;
+        Some(Multiples { base: dp.first[k] + 1, lo, hi: lo + inner as u32 - 1 })
+    }
+
+    /// The state of the multiple `m`, where it and the next one are both states here.
+    #[inline]
+    fn state(&self, m: u32) -> Option<usize> {
+        (m >= self.lo && m < self.hi).then(|| self.base + (m - self.lo) as usize)
+    }
+
+    /// The multiple whose state is `j`, where `j` and `j + 1` are both multiples here.
+    #[inline]
+    fn multiple(&self, j: usize) -> Option<u32> {
+        let i = j.checked_sub(self.base)?;
+        (i + 1 < (self.hi - self.lo + 1) as usize).then(|| self.lo + i as u32)
     }
 }
 
@@ -1015,6 +1060,7 @@ impl<'a> Dp<'a> {
             if k == k0 || !same_step(self.grid, k, k - 1) {
                 alike.iter_mut().for_each(Alike::clear);
             }
+            let multiples = Multiples::of(self, k + 1);
             for s in self.first[k]..self.first[k + 1] {
                 c.t_first.push(c.table.len() as u32);
                 let v0 = self.speed[s];
@@ -1035,22 +1081,32 @@ impl<'a> Dp<'a> {
                 let within = r.accelerations(v0, ds);
                 let mut next = 0;
                 self.transitions(k, v0, r, |v1, at| {
-                    if let Some((j, w)) = at.map(|j| (j, 0.0)).or_else(|| self.locate(k + 1, v1)) {
-                        let cost = || {
+                    let found = kept.as_deref().and_then(|a| a.find(&mut next, v1));
+                    // where the end speed lies: a state, the cell kept (where its multiples are
+                    // states here too: the same cell and weight as located), or located
+                    let held = found.and_then(|f| Some((multiples.as_ref()?.state(f.cell)?, f.w)));
+                    let Some((j, w)) = at.map(|j| (j, 0.0)).or(held).or_else(|| self.locate(k + 1, v1).map(|(j, w)| (j, w as f32))) else {
+                        return;
+                    };
+                    let (e, dt) = match found {
+                        Some(f) => (f.e, f.dt),
+                        None => {
                             let dt = step_time(ds, v0, v1);
                             let (e, _) = self.cost.relaxed_energy(veh, self.grid, k, v0, v1, ds, dt, within);
-                            (e as f32, dt as f32)
-                        };
-                        let (e, dt) = match kept.as_deref_mut() {
-                            Some(a) => a.cost(&mut next, v1, cost),
-                            None => cost(),
-                        };
-                        let t = Transition { e, dt, j: j as u32, w: w as f32 };
-                        if t.w > 0.0 {
-                            between.push(t);
-                        } else {
-                            c.table.push(t);
+                            let (e, dt) = (e as f32, dt as f32);
+                            if let Some(a) = kept.as_deref_mut() {
+                                let inner = at.is_none() && w > 0.0 && w < 1.0;
+                                let cell = multiples.as_ref().and_then(|m| m.multiple(j)).filter(|_| inner).unwrap_or(NO_CELL);
+                                a.keep(&mut next, Kept { v1: v1.to_bits(), e, dt, cell, w });
+                            }
+                            (e, dt)
                         }
+                    };
+                    let t = Transition { e, dt, j: j as u32, w };
+                    if t.w > 0.0 {
+                        between.push(t);
+                    } else {
+                        c.table.push(t);
                     }
                 });
                 c.t_between.push(c.table.len() as u32);
@@ -1987,39 +2043,51 @@ fn splice_to_time(m: Mix) -> Option<Vec<Path>> {
 
 #[cfg(test)]
 mod tests {
-    use super::{lower_hull, Alike, ALIKE_COSTS};
+    use super::{lower_hull, Alike, Kept, Multiples, ALIKE_COSTS, NO_CELL};
 
     #[test]
-    fn a_kept_cost_is_the_one_computed_for_that_end_speed() {
+    fn a_kept_cost_is_found_by_its_end_speed() {
+        let kept = |v1: f64| Kept { v1: v1.to_bits(), e: 2.0 * v1 as f32, dt: v1 as f32 + 1.0, cell: v1 as u32, w: 0.5 };
+        let found = |a: &Alike, next: &mut usize, v1: f64| a.find(next, v1).map(|k| (k.e, k.dt, k.cell));
         let mut a = Alike::default();
-        // the cost of an end speed, and how often one is computed
-        let computed = std::cell::Cell::new(0);
-        let cost = |a: &mut Alike, next: &mut usize, v1: f64| {
-            a.cost(next, v1, || {
-                computed.set(computed.get() + 1);
-                (v1 as f32 * 2.0, v1 as f32 + 1.0)
-            })
-        };
         let mut next = 0;
         for v1 in [1.0, 2.0, 3.0] {
-            assert_eq!(cost(&mut a, &mut next, v1), (2.0 * v1 as f32, v1 as f32 + 1.0));
+            assert!(a.find(&mut next, v1).is_none());
+            a.keep(&mut next, kept(v1));
         }
-        // the next step: the same speeds in order, one out of order, one new, one nearly equal
+        // the next step: the same speeds in order and out of order; a new one; one nearly equal
         let mut next = 0;
-        for v1 in [1.0, 3.0, 2.0, 4.0, 2.0 + 1e-15] {
-            assert_eq!(cost(&mut a, &mut next, v1), (2.0 * v1 as f32, v1 as f32 + 1.0));
-        }
-        assert_eq!(computed.get(), 5);
-        // beyond the cap, costs are computed and not kept
-        let mut next = 0;
+        assert_eq!(found(&a, &mut next, 1.0), Some((2.0, 2.0, 1)));
+        assert_eq!(found(&a, &mut next, 3.0), Some((6.0, 4.0, 3)));
+        assert_eq!(found(&a, &mut next, 2.0), Some((4.0, 3.0, 2)));
+        assert_eq!(next, 2);
+        assert!(a.find(&mut next, 4.0).is_none());
+        assert!(a.find(&mut next, 2.0 + 1e-15).is_none());
+        // up to the cap
         for i in 0..2 * ALIKE_COSTS {
-            let v1 = 10.0 + i as f64;
-            assert_eq!(cost(&mut a, &mut next, v1), (2.0 * v1 as f32, v1 as f32 + 1.0));
+            a.keep(&mut next, kept(10.0 + i as f64));
         }
         assert_eq!(a.costs.len(), ALIKE_COSTS);
-        assert_eq!(computed.get(), 5 + 2 * ALIKE_COSTS);
+        assert_eq!(found(&a, &mut next, 10.0), Some((20.0, 11.0, 10)));
+        assert!(a.find(&mut next, 10.0 + ALIKE_COSTS as f64).is_none());
         a.clear();
         assert!(a.costs.is_empty() && a.reach.is_none());
+    }
+
+    #[test]
+    fn the_multiples_among_a_points_states_are_found_by_arithmetic() {
+        // the bounds 0.12 and 0.61 around the multiples 0.15 .. 0.60 of 0.05 (indices 3 ..= 12)
+        let m = Multiples { base: 101, lo: 3, hi: 12 };
+        assert_eq!(m.state(3), Some(101));
+        assert_eq!(m.state(11), Some(109));
+        // 12 is a state, but not with the next one: the cell above it reaches the bound
+        assert_eq!(m.state(12), None);
+        assert_eq!(m.state(2), None);
+        assert_eq!(m.state(NO_CELL), None);
+        assert_eq!(m.multiple(101), Some(3));
+        assert_eq!(m.multiple(109), Some(11));
+        assert_eq!(m.multiple(110), None);
+        assert_eq!(m.multiple(100), None);
     }
 
     #[test]
