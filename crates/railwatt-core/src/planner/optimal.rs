@@ -64,7 +64,7 @@
 //! ([`pulse`]).
 
 use super::line::{Line, SectionGrid};
-use super::section::{step_time, Drive, Driver, SectionRun, Split};
+use super::section::{step_acceleration, step_time, Drive, Driver, SectionRun, Split};
 use crate::error::{Error, Result};
 use crate::numeric::bisect;
 use crate::simulate::Model;
@@ -337,7 +337,7 @@ impl StepCost<'_> {
     #[inline(always)]
     #[allow(clippy::too_many_arguments)] // one step's state and grid
     fn energy_as(&self, within: Option<(f64, f64)>, veh: &Vehicle, g: &SectionGrid, k: usize, v0: f64, v1: f64, ds: f64, dt: f64) -> (f64, f64) {
-        let a = (v1 * v1 - v0 * v0) / (2.0 * ds);
+        let a = step_acceleration(ds, v0, v1);
         let vm = 0.5 * (v0 + v1);
         let f: f64 = veh.step_forces(a, vm, g.tunnel[k], g.gradient_permille[k], g.radius[k]).iter().sum();
         let e = match self {
@@ -368,8 +368,7 @@ impl Reach {
     /// lowest and the top end speed.
     #[inline]
     fn accelerations(&self, v0: f64, ds: f64) -> (f64, f64) {
-        let acc = |end: f64| (end * end - v0 * v0) / (2.0 * ds);
-        (acc(self.lowest), acc(self.top))
+        (step_acceleration(ds, v0, self.lowest), step_acceleration(ds, v0, self.top))
     }
 }
 
@@ -753,7 +752,7 @@ fn pure_switch(driver: &Driver, g: &SectionGrid, u: &[f64], k: usize, v: &[f64])
     if span < SWITCH_GAIN {
         return None;
     }
-    let slope = |j: usize, a: f64, b: f64| (b * b - a * a) / (2.0 * (g.s[j + 1] - g.s[j]));
+    let slope = |j: usize, a: f64, b: f64| step_acceleration(g.s[j + 1] - g.s[j], a, b);
     let need = slope(k, v0, v1);
     let coast = slope(k, v0, r.coast);
     let traction = need > coast;
@@ -796,7 +795,7 @@ fn pulse(driver: &Driver, g: &SectionGrid, u: &[f64], cost: StepCost, k: usize, 
     };
     let veh = driver.veh;
     let ds = g.s[k + 1] - g.s[k];
-    let (a, vm) = ((v1 * v1 - v0 * v0) / (2.0 * ds), 0.5 * (v0 + v1));
+    let (a, vm) = (step_acceleration(ds, v0, v1), 0.5 * (v0 + v1));
     if vm <= 0.0 {
         return None;
     }
@@ -816,7 +815,7 @@ fn pulse(driver: &Driver, g: &SectionGrid, u: &[f64], cost: StepCost, k: usize, 
 #[allow(clippy::too_many_arguments)] // one step's state and grid
 fn switch_point(driver: &Driver, g: &SectionGrid, u: &[f64], k: usize, v0: f64, v1: f64, first: f64, second: f64) -> Option<(f64, f64)> {
     let ds = g.s[k + 1] - g.s[k];
-    let need = (v1 * v1 - v0 * v0) / (2.0 * ds);
+    let need = step_acceleration(ds, v0, v1);
     if (first - second).abs() <= 1e-9 * (1.0 + need.abs()) {
         return None;
     }
@@ -892,7 +891,7 @@ fn switch_in_steps(
         consider(pure_switch(driver, g, u, k, v));
         consider(pulse(driver, g, u, cost, k, v0, v1));
         if let Some((a, b)) = between {
-            let slope = |w: &[f64]| (w[k + 1] * w[k + 1] - w[k] * w[k]) / (2.0 * ds);
+            let slope = |w: &[f64]| step_acceleration(ds, w[k], w[k + 1]);
             let (sa, sb) = (slope(a), slope(b));
             for (first, second) in [(sa, sb), (sb, sa)] {
                 consider(switch_point(driver, g, u, k, v0, v1, first, second));

@@ -80,6 +80,13 @@ pub fn step_time(ds: f64, v0: f64, v1: f64) -> f64 {
     2.0 * ds / (v0 + v1)
 }
 
+/// The constant acceleration over `ds` metres from `v0` to `v1` (`v^2` linear in the position),
+/// m/s^2: the rule of every step of the grid.
+#[inline]
+pub fn step_acceleration(ds: f64, v0: f64, v1: f64) -> f64 {
+    (v1 * v1 - v0 * v0) / (2.0 * ds)
+}
+
 impl Driver<'_> {
     /// Largest acceleration from traction at speed `v` on step `k`.
     #[inline]
@@ -170,7 +177,7 @@ impl Driver<'_> {
     /// [`Self::brake_step`] and [`Self::traction_step`] count them.
     #[inline]
     pub fn can_drive(&self, g: &SectionGrid, k: usize, va: f64, vb: f64, len: f64) -> bool {
-        let a = (vb * vb - va * va) / (2.0 * len);
+        let a = step_acceleration(len, va, vb);
         let vm = 0.5 * (va + vb);
         let coast = self.coast(g, k, vm);
         let highest = if g.neutral[k] { coast } else { self.accel(g, k, vm) };
