@@ -439,6 +439,8 @@ mod random_tracks {
 fn pantograph_energy(veh: &Vehicle, map: &railwatt_core::planner::optimal::PantographMap, p: &railwatt_core::planner::Plan) -> f64 {
     p.steps
         .iter()
+        // standing at a stop draws the standstill power alone
+        .filter(|st| st.ds > 0.0)
         .map(|st| {
             let a = (st.v1 * st.v1 - st.v0 * st.v0) / (2.0 * st.ds);
             let vm = 0.5 * (st.v0 + st.v1);
@@ -509,5 +511,67 @@ fn the_pantograph_objective_matches_the_reference_on_its_grid_and_the_halved_one
             let e0 = *on_grid.get_or_insert(e);
             assert!((e / e0 - 1.0).abs() <= 5e-4, "{what}: {e} J on the halved grid, {e0} J on the planner's");
         }
+    }
+}
+
+/// A total running time over two sections, for both objectives, against the reference run over the
+/// whole line with one time price bisected on the summed time ([`reference_dp::reference_total_with`]):
+/// the planner must spend the margin where the reference does, within the issue's 0.1 % at equal
+/// running time, and keep the total within the tolerance of a single section's time.
+#[test]
+fn a_total_running_time_matches_the_reference_for_both_objectives() {
+    use railwatt_core::planner::optimal::{Objective, PantographMap, StepCost};
+    // a flat section and a graded one, whose descent saves time cheaply
+    let k = track_csv(
+        "stop,distance_km,speed_limit_kmh,height_m,travel_time_s,stopping_time_min\n\
+         A,0,140,0,,\n\
+         B,2,140,0,1000,0.5\n\
+         ,3,140,10,,\n\
+         ,4,140,10,,\n\
+         C,5,140,-5,1000,\n",
+        "two sections",
+    );
+    let t = train("regional_emu_15kv");
+    let veh = Vehicle::from_spec(&t.vehicle);
+    let g = common::topology(t.topology.as_deref().unwrap());
+    let bare = railwatt_core::spec::SimulationOptions { storage: railwatt_core::spec::StorageChoice::None, ..Default::default() };
+    let map = PantographMap::new(&railwatt_core::Model::compile(&t, &g, &bare).unwrap(), false).unwrap();
+    let running = |p: &railwatt_core::planner::Plan| p.sections.iter().map(|s| s.achieved_s).sum::<f64>();
+    let all_out = running(&plan(&veh, &k, &PlanOptions { mode: Mode::AllOut, ..Default::default() }).unwrap());
+    let margin = 20.0;
+    let total = all_out * (1.0 + margin / 100.0);
+    let cost = StepCost::Pantograph(&map);
+    for objective in [Objective::Wheel, Objective::Pantograph] {
+        let opts = PlanOptions { mode: Mode::EnergyOptimal, objective, time_margin_percent: Some(margin), ..Default::default() };
+        let p = railwatt_core::planner::plan_with(&veh, &k, &opts, Some(&map), None).unwrap();
+        assert_eq!(p.sections.len(), 2);
+        let prices: Vec<f64> = p.sections.iter().map(|s| s.time_price_kw.unwrap()).collect();
+        assert!(prices.iter().all(|&x| x == prices[0]), "one time price: {prices:?}");
+        let (e, lambda, (tr, er)) = match objective {
+            Objective::Wheel => {
+                (p.energy_wheel_traction_j, prices[0] * 1e3, reference_dp::reference_total_with(&veh, &k, 0.05, (24, 0), 5.0, total, reference_dp::wheel(&veh)))
+            }
+            Objective::Pantograph => {
+                // on the pulsed costs, as the single-section check
+                let r = reference_dp::reference_total_with(&veh, &k, 0.05, (12, 20), 5.0, total, |g, kk, v0, v1, ds, dt, (lo, hi)| {
+                    let acc = |end: f64| (end * end - v0 * v0) / (2.0 * ds);
+                    cost.relaxed_energy(&veh, g, kk, v0, v1, ds, dt, (acc(lo), acc(hi))).0
+                });
+                (pantograph_energy(&veh, &map, &p), prices[0] * 1e3 + map.standstill_w(), r)
+            }
+        };
+        let achieved = running(&p);
+        let at_reference = e + lambda * (achieved - tr);
+        println!(
+            "{objective:?}: planner {:.4} kWh in {achieved:.2} s ({:.1} + {:.1} s), reference {:.4} kWh in {tr:.2} s, for {total:.2} s: {:+.3} %",
+            e / 3.6e6,
+            p.sections[0].achieved_s,
+            p.sections[1].achieved_s,
+            er / 3.6e6,
+            100.0 * (at_reference / er - 1.0)
+        );
+        assert!((achieved - total).abs() <= 0.05 + 1e-9, "{objective:?}: {achieved} s for {total} s");
+        assert!((tr - total).abs() <= 0.3, "{objective:?}: reference {tr} s for {total} s");
+        assert!((at_reference / er - 1.0).abs() <= 1e-3, "{objective:?}: planner {at_reference} J, reference {er} J");
     }
 }

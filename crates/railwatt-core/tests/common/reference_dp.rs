@@ -1,7 +1,8 @@
 //! The tests' reference for the energy-optimal planner: a plain dynamic programme, written apart
 //! from the planner's own (shared by the tests and the family benchmark).
 
-use railwatt_core::planner::line::SectionGrid;
+use railwatt_core::planner::line::{Line, SectionGrid};
+use railwatt_core::planner::section::{DriveParams, Driver, SectionRun};
 use railwatt_core::vehicle::Vehicle;
 
 /// The reference: a plain dynamic programme over a uniform speed grid of `h` m/s (every grid speed
@@ -13,12 +14,17 @@ use railwatt_core::vehicle::Vehicle;
 /// planner's step rules (full traction, coasting, service brake) and the forces of a step.
 /// Returns (time s, wheel traction energy J) at the scheduled time.
 pub fn reference(veh: &Vehicle, k: &railwatt_core::spec::track::TrackSpec, h: f64, m: usize, step_m: f64) -> (f64, f64) {
-    let wheel = |g: &SectionGrid, kk: usize, v0: f64, v1: f64, ds: f64, dt: f64, _: (f64, f64)| -> f64 {
+    reference_with(veh, k, h, (m, 0), step_m, wheel(veh))
+}
+
+/// The wheel traction energy of a step (the energy of [`reference`]): the positive force of its
+/// constant acceleration at its mean speed, over its length.
+pub fn wheel(veh: &Vehicle) -> impl Fn(&SectionGrid, usize, f64, f64, f64, f64, (f64, f64)) -> f64 + '_ {
+    move |g: &SectionGrid, kk: usize, v0: f64, v1: f64, ds: f64, dt: f64, _: (f64, f64)| -> f64 {
         let a = (v1 - v0) / dt;
         let f: f64 = veh.step_forces(a, 0.5 * (v0 + v1), g.tunnel[kk], g.gradient_permille[kk], g.radius[kk]).iter().sum();
         f.max(0.0) * ds
-    };
-    reference_with(veh, k, h, (m, 0), step_m, wheel)
+    }
 }
 
 /// As [`reference`], with the energy of step `kk` of the grid from `v0` to `v1` over `ds` metres in
@@ -34,71 +40,130 @@ pub fn reference_with(
     veh: &Vehicle,
     k: &railwatt_core::spec::track::TrackSpec,
     h: f64,
-    (m, levels): (usize, usize),
+    controls: (usize, usize),
     step_m: f64,
     energy: impl Fn(&SectionGrid, usize, f64, f64, f64, f64, (f64, f64)) -> f64,
 ) -> (f64, f64) {
-    use railwatt_core::planner::line::Line;
-    use railwatt_core::planner::section::{DriveParams, Driver, SectionRun};
     let line = Line::new(k);
-    let (ia, sa) = line.stations[0];
-    let (ib, sb) = line.stations[1];
-    let scheduled = k.scheduled_s(ia, ib);
-    let (a_max, b) = veh.comfort.unwrap();
-    let d = Driver { veh, a_max, b, remotor_fraction: 0.5, p_max_unelectrified: f64::INFINITY };
-    let g = SectionGrid::new(&line, veh, sa, sb, step_m);
-    let n = g.steps();
-    let mut env = Vec::new();
-    d.envelope(&g, &mut env);
-    let mut ao = SectionRun::default();
-    d.run(&g, DriveParams { p_va: 1.0, b_c: None }, &env, &mut ao);
-    let u = ao.v.clone();
+    let (ia, _) = line.stations[0];
+    let (ib, _) = line.stations[1];
+    let first = Section::new(veh, &line, 0, h, controls, step_m);
+    at_time(k.scheduled_s(ia, ib), |lam| first.solve(lam, &energy))
+}
+
+/// As [`reference_with`], for the whole run of `k` (every section) in the running time `total`
+/// seconds, dwells apart: one time price for all sections, so each spends its time where it saves
+/// the most. Returns (running time s, energy J) summed over the sections.
+pub fn reference_total_with(
+    veh: &Vehicle,
+    k: &railwatt_core::spec::track::TrackSpec,
+    h: f64,
+    controls: (usize, usize),
+    step_m: f64,
+    total: f64,
+    energy: impl Fn(&SectionGrid, usize, f64, f64, f64, f64, (f64, f64)) -> f64,
+) -> (f64, f64) {
+    let line = Line::new(k);
+    let sections: Vec<Section> = (0..line.stations.len() - 1).map(|i| Section::new(veh, &line, i, h, controls, step_m)).collect();
+    at_time(total, |lam| sections.iter().map(|s| s.solve(lam, &energy)).fold((0.0, 0.0), |(t, e), (ts, es)| (t + ts, e + es)))
+}
+
+/// The time price bisected in its logarithm until `solve` (time s, energy J at a price) comes
+/// within 0.02 s of `target`; its last result.
+fn at_time(target: f64, solve: impl Fn(f64) -> (f64, f64)) -> (f64, f64) {
+    let (mut lo, mut hi) = (1e3f64.ln(), 1e9f64.ln());
+    let mut out = solve(lo.exp());
+    for _ in 0..60 {
+        let x = 0.5 * (lo + hi);
+        out = solve(x.exp());
+        if (out.0 - target).abs() <= 0.02 {
+            break;
+        }
+        if out.0 > target {
+            lo = x;
+        } else {
+            hi = x;
+        }
+    }
+    out
+}
+
+/// One section of the reference: its grid, driver, all-out speeds (the upper bound) and states.
+struct Section<'a> {
+    d: Driver<'a>,
+    g: SectionGrid,
+    u: Vec<f64>,
+    h: f64,
     // states of point k: 0, h, 2h, ... below u[k], and u[k]
-    let states: Vec<Vec<f64>> = u
-        .iter()
-        .map(|&top| {
-            let mut s: Vec<f64> = (0..).map(|i| i as f64 * h).take_while(|&v| v < top - 1e-9).collect();
-            s.push(top);
-            s
-        })
-        .collect();
-    let interp = |j: &[f64], sp: &[f64], v: f64| -> f64 {
+    states: Vec<Vec<f64>>,
+    m: usize,
+    levels: usize,
+}
+
+impl<'a> Section<'a> {
+    /// Section `i` of `line` (from its stop `i` to the next).
+    fn new(veh: &'a Vehicle, line: &Line, i: usize, h: f64, (m, levels): (usize, usize), step_m: f64) -> Section<'a> {
+        let (_, sa) = line.stations[i];
+        let (_, sb) = line.stations[i + 1];
+        let (a_max, b) = veh.comfort.unwrap();
+        let d = Driver { veh, a_max, b, remotor_fraction: 0.5, p_max_unelectrified: f64::INFINITY };
+        let g = SectionGrid::new(line, veh, sa, sb, step_m);
+        let mut env = Vec::new();
+        d.envelope(&g, &mut env);
+        let mut ao = SectionRun::default();
+        d.run(&g, DriveParams { p_va: 1.0, b_c: None }, &env, &mut ao);
+        let u = ao.v;
+        let states = u
+            .iter()
+            .map(|&top| {
+                let mut s: Vec<f64> = (0..).map(|i| i as f64 * h).take_while(|&v| v < top - 1e-9).collect();
+                s.push(top);
+                s
+            })
+            .collect();
+        Section { d, g, u, h, states, m, levels }
+    }
+
+    /// The cost-to-go `j` of a point's states `sp` at `v`, linear between them.
+    fn interp(&self, j: &[f64], sp: &[f64], v: f64) -> f64 {
         if v > sp[sp.len() - 1] + 1e-9 {
             return f64::INFINITY;
         }
         if sp.len() == 1 {
             return j[0];
         }
-        let i = ((v / h).floor() as usize).min(sp.len() - 2);
+        let i = ((v / self.h).floor() as usize).min(sp.len() - 2);
         let w = ((v - sp[i]) / (sp[i + 1] - sp[i])).clamp(0.0, 1.0);
         if w == 0.0 {
             j[i]
         } else {
             (1.0 - w) * j[i] + w * j[i + 1]
         }
-    };
-    // the least and greatest end speeds from v0, uncapped
-    let span = |kk: usize, v0: f64| -> (f64, f64) {
+    }
+
+    /// The least and greatest end speeds of step `kk` from `v0`, uncapped.
+    fn span(&self, kk: usize, v0: f64) -> (f64, f64) {
+        let (d, g) = (&self.d, &self.g);
         let ds = g.s[kk + 1] - g.s[kk];
-        let coast = d.coast_step(&g, kk, v0, ds);
-        let top = if g.neutral[kk] { coast } else { d.traction_step(&g, kk, v0, ds, f64::INFINITY) };
-        (d.brake_step(&g, kk, v0, ds).min(coast), top)
-    };
-    let step = |kk: usize, v0: f64, v1: f64, reach: (f64, f64)| -> (f64, f64) {
+        let coast = d.coast_step(g, kk, v0, ds);
+        let top = if g.neutral[kk] { coast } else { d.traction_step(g, kk, v0, ds, f64::INFINITY) };
+        (d.brake_step(g, kk, v0, ds).min(coast), top)
+    }
+
+    /// The end speeds step `kk` may choose from `v0`.
+    fn controls(&self, kk: usize, v0: f64) -> Vec<f64> {
+        let (d, g, u) = (&self.d, &self.g, &self.u);
         let ds = g.s[kk + 1] - g.s[kk];
-        let dt = 2.0 * ds / (v0 + v1);
-        (energy(&g, kk, v0, v1, ds, dt, reach), dt)
-    };
-    let controls = |kk: usize, v0: f64| -> Vec<f64> {
-        let ds = g.s[kk + 1] - g.s[kk];
-        if kk + 1 == n {
-            return if d.brake_step(&g, kk, v0, ds).min(d.coast_step(&g, kk, v0, ds)) <= 1e-6 && v0 > 0.0 { vec![0.0] } else { vec![] };
+        if kk + 1 == g.steps() {
+            return if d.brake_step(g, kk, v0, ds).min(d.coast_step(g, kk, v0, ds)) <= 1e-6 && v0 > 0.0 { vec![0.0] } else { vec![] };
         }
-        let coast = d.coast_step(&g, kk, v0, ds);
-        let hi = if g.neutral[kk] { coast } else { d.traction_step(&g, kk, v0, ds, u[kk + 1]) }.min(u[kk + 1]);
-        let lo = d.brake_step(&g, kk, v0, ds).min(coast).min(hi);
+        let coast = d.coast_step(g, kk, v0, ds);
+        let hi = if g.neutral[kk] { coast } else { d.traction_step(g, kk, v0, ds, u[kk + 1]) }.min(u[kk + 1]);
+        let lo = d.brake_step(g, kk, v0, ds).min(coast).min(hi);
+        let m = self.m;
         let mut c: Vec<f64> = (0..=m).map(|i| lo + (hi - lo) * i as f64 / m as f64).collect();
         c.extend([coast, v0].into_iter().filter(|&x| x >= lo && x <= hi));
+        let levels = self.levels;
         for end in [hi, lo] {
             c.extend(
                 (1..levels).map(|i| (coast * coast + (end * end - coast * coast) * i as f64 / levels as f64).max(0.0).sqrt()).filter(|&x| x >= lo && x <= hi),
@@ -106,17 +171,26 @@ pub fn reference_with(
         }
         c.retain(|&x| x > 0.0 || v0 > 0.0);
         c
-    };
-    let solve = |lam: f64| -> (f64, f64) {
+    }
+
+    /// (time s, energy J) of the section driven at the least `energy + lam * time`.
+    fn solve(&self, lam: f64, energy: &impl Fn(&SectionGrid, usize, f64, f64, f64, f64, (f64, f64)) -> f64) -> (f64, f64) {
+        let (g, states) = (&self.g, &self.states);
+        let n = g.steps();
+        let step = |kk: usize, v0: f64, v1: f64, reach: (f64, f64)| -> (f64, f64) {
+            let ds = g.s[kk + 1] - g.s[kk];
+            let dt = 2.0 * ds / (v0 + v1);
+            (energy(g, kk, v0, v1, ds, dt, reach), dt)
+        };
         let mut j: Vec<Vec<f64>> = states.iter().map(|s| vec![f64::INFINITY; s.len()]).collect();
         j[n][0] = 0.0;
         for kk in (0..n).rev() {
             for (i, &v0) in states[kk].iter().enumerate() {
                 let mut best = f64::INFINITY;
-                let reach = span(kk, v0);
-                for v1 in controls(kk, v0) {
+                let reach = self.span(kk, v0);
+                for v1 in self.controls(kk, v0) {
                     let (e, dt) = step(kk, v0, v1, reach);
-                    best = best.min(e + lam * dt + interp(&j[kk + 1], &states[kk + 1], v1));
+                    best = best.min(e + lam * dt + self.interp(&j[kk + 1], &states[kk + 1], v1));
                 }
                 j[kk][i] = best;
             }
@@ -124,10 +198,10 @@ pub fn reference_with(
         let (mut v, mut t, mut e) = (0.0, 0.0, 0.0);
         for kk in 0..n {
             let mut best = (f64::INFINITY, 0.0, 0.0, 0.0);
-            let reach = span(kk, v);
-            for v1 in controls(kk, v) {
+            let reach = self.span(kk, v);
+            for v1 in self.controls(kk, v) {
                 let (ek, dt) = step(kk, v, v1, reach);
-                let val = ek + lam * dt + interp(&j[kk + 1], &states[kk + 1], v1);
+                let val = ek + lam * dt + self.interp(&j[kk + 1], &states[kk + 1], v1);
                 if val < best.0 {
                     best = (val, v1, ek, dt);
                 }
@@ -138,20 +212,5 @@ pub fn reference_with(
             t += best.3;
         }
         (t, e)
-    };
-    let (mut lo, mut hi) = (1e3f64.ln(), 1e9f64.ln());
-    let mut out = solve(lo.exp());
-    for _ in 0..60 {
-        let x = 0.5 * (lo + hi);
-        out = solve(x.exp());
-        if (out.0 - scheduled).abs() <= 0.02 {
-            break;
-        }
-        if out.0 > scheduled {
-            lo = x;
-        } else {
-            hi = x;
-        }
     }
-    out
 }
