@@ -615,6 +615,28 @@ struct Dp<'a> {
     switch: bool,
 }
 
+/// The cost-to-go between two states of a point, in the weight `t` of the upper one ([`Dp::piece`]):
+/// `a + t (c[0] + t (c[1] + t c[2]))` kept within `lo..=hi`, `b` at the upper state.
+#[derive(Clone, Copy)]
+struct Piece {
+    a: f64,
+    b: f64,
+    c: [f64; 3],
+    lo: f64,
+    hi: f64,
+}
+
+impl Piece {
+    /// At `t` in `(0, 1]`.
+    #[inline]
+    fn at(&self, t: f64) -> f64 {
+        if t >= 1.0 {
+            return self.b;
+        }
+        (self.a + t * (self.c[0] + t * (self.c[1] + t * self.c[2]))).clamp(self.lo, self.hi)
+    }
+}
+
 /// The result of one DP solve: speeds at the grid points, the drive of each step, the objective's
 /// energy (for the pantograph objective: above the standstill draw) and the time price it was
 /// found with.
@@ -1117,33 +1139,33 @@ impl<'a> Dp<'a> {
     }
 
     /// The cost-to-go at point `k` between its states `j` and `j + 1`, `w` the weight of `j + 1`
-    /// (from [`Dp::locate`]). Where the cell and its two neighbours are equally spaced (away from
-    /// the bounds): the cubic through the four values, kept between the cell's two (no new minima
-    /// for the DP to seek out, and none at a kink of the cost-to-go or next to an infeasible
-    /// state); elsewhere linear. Linear alone averages neighbours at every step, a numerical
-    /// diffusion that over the hundreds of steps of a coasting arc overrates it enough to choose a
-    /// worse drive (seen at high time prices: 0.5 % more energy than coasting mode).
+    /// (from [`Dp::locate`]): its [`Piece`].
     #[inline]
     fn interp(&self, k: usize, j: usize, w: f64) -> f64 {
         if w <= 0.0 {
             return self.j[j];
         }
+        self.piece(k, j).at(w)
+    }
+
+    /// The cost-to-go of point `k` between its states `j` and `j + 1`. Where the cell and its two
+    /// neighbours are equally spaced (away from the bounds): the cubic through the four values,
+    /// kept between the cell's two (no new minima for the DP to seek out, and none at a kink of the
+    /// cost-to-go or next to an infeasible state); elsewhere linear. Linear alone averages
+    /// neighbours at every step, a numerical diffusion that over the hundreds of steps of a
+    /// coasting arc overrates it enough to choose a worse drive (seen at high time prices: 0.5 %
+    /// more energy than coasting mode).
+    fn piece(&self, k: usize, j: usize) -> Piece {
         let (a, b) = (self.j[j], self.j[j + 1]);
         if j >= self.first[k] + 2 && j + 3 < self.first[k + 1] {
             let (m, p) = (self.j[j - 1], self.j[j + 2]);
-            // Lagrange weights on the nodes -1, 0, 1, 2
-            let t = w;
-            let c = -t * (t - 1.0) * (t - 2.0) / 6.0 * m + (t + 1.0) * (t - 1.0) * (t - 2.0) / 2.0 * a - (t + 1.0) * t * (t - 2.0) / 2.0 * b
-                + (t + 1.0) * t * (t - 1.0) / 6.0 * p;
-            if c.is_finite() {
-                return c.clamp(a.min(b), a.max(b));
+            // the cubic through the nodes -1, 0, 1, 2
+            let c = [(-2.0 * m - 3.0 * a + 6.0 * b - p) / 6.0, 0.5 * (m - 2.0 * a + b), (3.0 * (a - b) + p - m) / 6.0];
+            if c.iter().all(|x| x.is_finite()) {
+                return Piece { a, b, c, lo: a.min(b), hi: a.max(b) };
             }
         }
-        if w >= 1.0 {
-            b
-        } else {
-            a + w * (b - a)
-        }
+        Piece { a, b, c: [b - a, 0.0, 0.0], lo: f64::NEG_INFINITY, hi: f64::INFINITY }
     }
 
     /// The cost-to-go of every state for `lambda`.
@@ -1151,8 +1173,13 @@ impl<'a> Dp<'a> {
         let n = self.grid.steps();
         let last = self.first[n];
         self.j[last] = 0.0;
+        // the next point's pieces, for the transitions that end between its states
+        let mut pieces = Vec::new();
         for c in self.chunks.iter().rev() {
             for k in (c.k0..c.k1).rev() {
+                let (f1, f2) = (self.first[k + 1], self.first[k + 2]);
+                pieces.clear();
+                pieces.extend((f1..f2 - 1).map(|j| self.piece(k + 1, j)));
                 for s in self.first[k]..self.first[k + 1] {
                     let mut best = f64::INFINITY;
                     let l = s - c.s0;
@@ -1161,7 +1188,7 @@ impl<'a> Dp<'a> {
                         best = best.min(t.e as f64 + lambda * t.dt as f64 + self.j[t.j as usize]);
                     }
                     for t in &c.table[m..b] {
-                        best = best.min(t.e as f64 + lambda * t.dt as f64 + self.interp(k + 1, t.j as usize, t.w as f64));
+                        best = best.min(t.e as f64 + lambda * t.dt as f64 + pieces[t.j as usize - f1].at(t.w as f64));
                     }
                     self.j[s] = best;
                 }
