@@ -1,8 +1,10 @@
 //! Energy-optimal planning over a family of sections (release build): 200 seeded random sections
 //! (2-70 km, gradients to +-35 per mille, speed limits 40-300 km/h, neutral sections, margins
-//! 3-40 %), a pathological climb and the library lines (these for both objectives). Prints, per length class, the median and
-//! worst planning time, the miss of the scheduled time and the energy gap between the planner's
-//! grid and its halving; on the short sections also the gap to the tests' plain reference DP.
+//! 3-40 %) at the wheel, every fourth of them also with the pantograph objective, a pathological
+//! climb and the library lines (these for both objectives). Prints, per objective and length
+//! class, the median and worst planning time, the miss of the scheduled time and the energy gap
+//! between the planner's grid and its halving; on some short sections also the gap to the tests'
+//! plain reference DP.
 //!
 //! `cargo bench --bench optimal_family` runs it all; under `cargo test` it plans three sections.
 //! Environment: `FAMILY_ONLY=i` plans random section `i` alone, `FAMILY_NO_REFERENCE=1` skips the
@@ -11,13 +13,12 @@
 
 mod common;
 
-use common::{lib, pathological_climb, reference_dp};
-use railwatt_core::planner::optimal::{Objective, PantographMap};
+use common::{lib, pantograph_energy, pantograph_map, pathological_climb, reference_dp};
+use railwatt_core::planner::optimal::{Objective, PantographMap, StepCost};
 use railwatt_core::planner::{plan, plan_with, Mode, Plan, PlanOptions};
 use railwatt_core::spec::track::{TrackRow, TrackSpec};
-use railwatt_core::spec::{SimulationOptions, StorageChoice, TrainSpec};
+use railwatt_core::spec::TrainSpec;
 use railwatt_core::vehicle::Vehicle;
-use railwatt_core::Model;
 use std::time::Instant;
 
 /// A small seeded generator (splitmix64).
@@ -120,14 +121,22 @@ impl Measured {
 
 const CLASSES: [(f64, &str); 4] = [(5.0, "2-5 km"), (15.0, "5-15 km"), (35.0, "15-35 km"), (f64::INFINITY, "35-70 km")];
 
-/// Energy of plan `p` moved to running time `t` with its time price, J.
-fn at_time(p: &Plan, t: f64) -> f64 {
-    let s = &p.sections[0];
-    p.energy_wheel_traction_j + s.time_price_kw.unwrap_or(0.0) * 1e3 * (s.achieved_s - t)
+/// What a plan is measured by: the wheel traction energy, or with the train's chain the
+/// pantograph objective's (above the standstill draw), J.
+fn energy(veh: &Vehicle, chain: Option<&PantographMap>, p: &Plan) -> f64 {
+    chain.map_or(p.energy_wheel_traction_j, |m| pantograph_energy(veh, m, p))
 }
 
-/// Plans one section for `1 + margin` times its all-out time; `None` where the train cannot run it.
-fn measure(veh: &Vehicle, k0: &TrackSpec, margin: f64, halve: bool, reference: bool) -> Option<Measured> {
+/// Energy of plan `p` moved to running time `t` with its time price, J.
+fn at_time(veh: &Vehicle, chain: Option<&PantographMap>, p: &Plan, t: f64) -> f64 {
+    let s = &p.sections[0];
+    let lambda = s.time_price_kw.unwrap_or(0.0) * 1e3 + chain.map_or(0.0, PantographMap::standstill_w);
+    energy(veh, chain, p) + lambda * (s.achieved_s - t)
+}
+
+/// Plans one section for `1 + margin` times its all-out time, at the wheel or, with the train's
+/// `chain`, with the pantograph objective; `None` where the train cannot run it.
+fn measure(veh: &Vehicle, k0: &TrackSpec, margin: f64, halve: bool, reference: bool, chain: Option<&PantographMap>) -> Option<Measured> {
     let a = match plan(veh, &timed(k0, 1e5), &PlanOptions { mode: Mode::AllOut, ..Default::default() }) {
         Ok(a) => a,
         Err(e) if std::env::var_os("FAMILY_VERBOSE").is_some() => {
@@ -139,22 +148,27 @@ fn measure(veh: &Vehicle, k0: &TrackSpec, margin: f64, halve: bool, reference: b
     let km = a.distance_m / 1e3;
     let target = (a.sections[0].achieved_s * (1.0 + margin)).round();
     let k = timed(k0, target);
-    let opts = PlanOptions { mode: Mode::EnergyOptimal, ..Default::default() };
+    let objective = if chain.is_some() { Objective::Pantograph } else { Objective::Wheel };
+    let opts = PlanOptions { mode: Mode::EnergyOptimal, objective, ..Default::default() };
     let t0 = Instant::now();
-    let p = plan(veh, &k, &opts).unwrap_or_else(|e| panic!("{}: {e}", k.name));
+    let p = plan_with(veh, &k, &opts, chain, None).unwrap_or_else(|e| panic!("{}: {e}", k.name));
     let ms = t0.elapsed().as_secs_f64() * 1e3;
     let s = &p.sections[0];
     let miss_s = (s.achieved_s - target).abs();
-    let low_energy = p.energy_wheel_traction_j < 0.05 * a.energy_wheel_traction_j;
+    let low_energy = energy(veh, chain, &p) < 0.05 * energy(veh, chain, &a);
     // the gap to another energy: relative, or in kWh for a low-energy section
     let gap = |e: f64, other: f64| if low_energy { (e - other) / 3.6e6 } else { e / other - 1.0 };
     let halving = halve.then(|| {
-        let fine = plan(veh, &k, &PlanOptions { max_step_m: 2.5, speed_step_mps: 0.025, ..opts.clone() }).expect("the halved grid plans");
-        gap(at_time(&p, fine.sections[0].achieved_s), fine.energy_wheel_traction_j)
+        let fine = plan_with(veh, &k, &PlanOptions { max_step_m: 2.5, speed_step_mps: 0.025, ..opts.clone() }, chain, None).expect("the halved grid plans");
+        gap(at_time(veh, chain, &p, fine.sections[0].achieved_s), energy(veh, chain, &fine))
     });
     let reference = reference.then(|| {
-        let (tr, er) = reference_dp::reference(veh, &k, 0.05, 24, 5.0);
-        gap(at_time(&p, tr), er)
+        let (tr, er) = match chain {
+            None => reference_dp::reference(veh, &k, 0.05, 24, 5.0),
+            // on the pulsed costs, as the tests
+            Some(m) => reference_dp::reference_with(veh, &k, 0.05, (12, 20), 5.0, reference_dp::pulsed(veh, StepCost::Pantograph(m))),
+        };
+        gap(at_time(veh, chain, &p, tr), er)
     });
     let class = CLASSES.iter().position(|c| km <= c.0).unwrap_or(CLASSES.len() - 1);
     Some(Measured { class, low_energy, ms, miss_s, halving, reference })
@@ -173,56 +187,21 @@ fn worst(x: &[f64]) -> f64 {
     x.iter().copied().fold(f64::NAN, |a, b| if a.is_nan() || b.abs() > a.abs() { b } else { a })
 }
 
-fn main() {
-    let full = std::env::args().any(|a| a == "--bench");
-    let n = if full { 200 } else { 3 };
-    let trains = ["regional_emu_15kv", "intercity_1500v", "high_speed_25kv", "freight_traxx_15kv"];
-    let vehicles: Vec<Vehicle> = trains.iter().map(|t| vehicle(t)).collect();
-    let mut rng = Rng(19);
-    let mut out: Vec<Measured> = Vec::new();
-    let mut skipped = 0;
-    // FAMILY_ONLY=i plans section i alone (for a closer look)
-    let only: Option<usize> = std::env::var("FAMILY_ONLY").ok().and_then(|x| x.parse().ok());
-    let mut references = 0;
-    let t_all = Instant::now();
-    for i in 0..n {
-        let km = (2f64.ln() + rng.next() * (70f64 / 2.0).ln()).exp();
-        let which = (rng.next() * trains.len() as f64) as usize % trains.len();
-        let margin = rng.range(0.03, 0.40);
-        let seed = rng.0;
-        if only.is_some_and(|o| o != i) {
-            continue;
-        }
-        // the reference DP is slow: on ten of the short sections
-        let reference = full && km <= 4.0 && references < 10 && std::env::var_os("FAMILY_NO_REFERENCE").is_none();
-        references += reference as usize;
-        // gradients the train cannot climb are halved until it can
-        let mut grade = 35.0;
-        let mut got = None;
-        while grade > 1.0 && got.is_none() {
-            let mut r = Rng(seed);
-            let k = random_section(&mut r, km, grade);
-            got = measure(&vehicles[which], &k, margin, i % 5 == 0, reference);
-            grade *= 0.5;
-        }
-        match got {
-            Some(m) => {
-                eprintln!(
-                    "{i:3}: {} {km:.1} km, margin {:.0} %: {:.1} ms, miss {:.3} s{}{}",
-                    trains[which],
-                    100.0 * margin,
-                    m.ms,
-                    m.miss_s,
-                    m.halving.map_or(String::new(), |h| format!(", halving {}", m.gap(h))),
-                    m.reference.map_or(String::new(), |r| format!(", reference {}", m.gap(r)))
-                );
-                out.push(m)
-            }
-            None => skipped += 1,
-        }
-    }
-    println!("energy-optimal family: {} random sections planned ({skipped} skipped) in {:.1} s", out.len(), t_all.elapsed().as_secs_f64());
-    println!("Gaps at equal running time, worst (sections compared); low-energy sections (less than 5 % of their all-out energy) in kWh.");
+/// One planned section, on standard error.
+fn report(i: usize, train: &str, km: f64, margin: f64, objective: &str, m: &Measured) {
+    eprintln!(
+        "{i:3}: {train} {km:.1} km, margin {:.0} %, {objective}: {:.1} ms, miss {:.3} s{}{}",
+        100.0 * margin,
+        m.ms,
+        m.miss_s,
+        m.halving.map_or(String::new(), |h| format!(", halving {}", m.gap(h))),
+        m.reference.map_or(String::new(), |r| format!(", reference {}", m.gap(r)))
+    );
+}
+
+/// The family's figures per length class.
+fn table(title: &str, out: &[Measured]) {
+    println!("{title}:");
     println!("| class | sections | median ms | worst ms | worst time miss s | grid vs halving, % | reference, % | low-energy: halving, kWh | low-energy: reference, kWh |");
     println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- |");
     for (c, (_, name)) in CLASSES.iter().enumerate() {
@@ -245,11 +224,68 @@ fn main() {
             opt(&pick(true, |m| m.reference, 1.0), 5)
         );
     }
+}
+
+fn main() {
+    let full = std::env::args().any(|a| a == "--bench");
+    let n = if full { 200 } else { 3 };
+    let trains = ["regional_emu_15kv", "intercity_1500v", "high_speed_25kv", "freight_traxx_15kv"];
+    let vehicles: Vec<Vehicle> = trains.iter().map(|t| vehicle(t)).collect();
+    // the trains' chains, for the pantograph objective (their tables built once, not timed)
+    let chains: Vec<PantographMap> = trains.iter().map(|t| pantograph_map(&common::train(t))).collect();
+    let mut rng = Rng(19);
+    let (mut wheel, mut pantograph): (Vec<Measured>, Vec<Measured>) = (Vec::new(), Vec::new());
+    let mut skipped = 0;
+    // FAMILY_ONLY=i plans section i alone (for a closer look)
+    let only: Option<usize> = std::env::var("FAMILY_ONLY").ok().and_then(|x| x.parse().ok());
+    let with_reference = full && std::env::var_os("FAMILY_NO_REFERENCE").is_none();
+    let (mut references, mut pantograph_references) = (0, 0);
+    let t_all = Instant::now();
+    for i in 0..n {
+        let km = (2f64.ln() + rng.next() * (70f64 / 2.0).ln()).exp();
+        let which = (rng.next() * trains.len() as f64) as usize % trains.len();
+        let margin = rng.range(0.03, 0.40);
+        let seed = rng.0;
+        if only.is_some_and(|o| o != i) {
+            continue;
+        }
+        // the reference DP is slow: on ten of the short sections
+        let reference = with_reference && km <= 4.0 && references < 10;
+        references += reference as usize;
+        // gradients the train cannot climb are halved until it can
+        let mut grade = 35.0;
+        let mut got = None;
+        while grade > 1.0 && got.is_none() {
+            let mut r = Rng(seed);
+            let k = random_section(&mut r, km, grade);
+            got = measure(&vehicles[which], &k, margin, i % 5 == 0, reference, None).map(|m| (m, k));
+            grade *= 0.5;
+        }
+        let Some((m, k)) = got else {
+            skipped += 1;
+            continue;
+        };
+        report(i, trains[which], km, margin, "wheel", &m);
+        wheel.push(m);
+        // the pantograph objective on every fourth section, its reference (slower still, with the
+        // chain's levels) on four of the short ones
+        if i % 4 == 0 {
+            let reference = with_reference && km <= 4.0 && pantograph_references < 4;
+            pantograph_references += reference as usize;
+            let m = measure(&vehicles[which], &k, margin, i % 20 == 0, reference, Some(&chains[which])).expect("the section runs as at the wheel");
+            report(i, trains[which], km, margin, "pantograph", &m);
+            pantograph.push(m);
+        }
+    }
+    println!("energy-optimal family: {} random sections planned ({skipped} skipped) in {:.1} s", wheel.len(), t_all.elapsed().as_secs_f64());
+    println!("Gaps at equal running time, worst (sections compared); low-energy sections (less than 5 % of their all-out energy) in kWh.");
+    table("wheel objective, every section", &wheel);
+    table("pantograph objective, every fourth section (energy above the standstill draw through the chain)", &pantograph);
     // the pathological climb (about 1.2 times its all-out time) and the library lines
     let (pv, pk) = pathological_climb();
     // its halving and reference only where it plans fast (else they would take many minutes)
-    let quick = measure(&pv, &pk, 0.20, false, false).is_some_and(|m| m.ms < 2000.0);
-    if let Some(m) = measure(&pv, &pk, 0.20, quick, full && quick && std::env::var_os("FAMILY_NO_REFERENCE").is_none()) {
+    let quick = measure(&pv, &pk, 0.20, false, false, None).is_some_and(|m| m.ms < 2000.0);
+    if let Some(m) = measure(&pv, &pk, 0.20, quick, quick && with_reference, None) {
         println!(
             "pathological climb: {:.1} ms, time miss {:.3} s, grid vs halving {}, reference {}",
             m.ms,
@@ -266,10 +302,7 @@ fn main() {
         let veh = vehicle(tn);
         let k = common::track(kn);
         // the pantograph objective through the train's chain (its table built once, not timed)
-        let t = common::train(tn);
-        let bare = SimulationOptions { storage: StorageChoice::None, ..Default::default() };
-        let model = Model::compile(&t, &common::topology(t.topology.as_deref().unwrap_or("T01")), &bare).expect("library train compiles");
-        let map = PantographMap::new(&model, false).expect("the chain's table");
+        let map = pantograph_map(&common::train(tn));
         for objective in [Objective::Wheel, Objective::Pantograph] {
             let opts = PlanOptions { mode: Mode::EnergyOptimal, objective, ..Default::default() };
             let t0 = Instant::now();

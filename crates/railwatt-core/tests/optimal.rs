@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{assert_balanced, library_track, reference_dp, topology_json, track_csv, train, train_json};
+use common::{assert_balanced, library_track, pantograph_energy, pantograph_map, reference_dp, topology_json, track_csv, train, train_json};
 use railwatt_core::planner::{plan, Mode, PlanOptions};
 use railwatt_core::vehicle::Vehicle;
 
@@ -239,14 +239,13 @@ fn track_json(k: &railwatt_core::spec::track::TrackSpec) -> String {
 /// Both objectives' plans, with their switches inside steps where a mix of two drives has them.
 #[test]
 fn plans_keep_limits_comfort_timetable_and_balance() {
-    use railwatt_core::planner::optimal::{Objective, PantographMap};
+    use railwatt_core::planner::optimal::Objective;
     for (tn, kn) in [("regional_emu_15kv", "stgallen_wil"), ("metro_750v", "yizhuang_metro"), ("tram_dlc_750v", "tram_line")] {
         let t = train(tn);
         let veh = Vehicle::from_spec(&t.vehicle);
         let k = track(kn);
         let topology = t.topology.as_deref().unwrap_or("T01");
-        let bare = railwatt_core::spec::SimulationOptions { storage: railwatt_core::spec::StorageChoice::None, ..Default::default() };
-        let map = PantographMap::new(&railwatt_core::Model::compile(&t, &common::topology(topology), &bare).unwrap(), false).unwrap();
+        let map = pantograph_map(&t);
         let a = plan(&veh, &k, &PlanOptions { mode: Mode::AllOut, ..Default::default() }).unwrap();
         let (a_max, b) = veh.comfort.unwrap();
         for objective in [Objective::Wheel, Objective::Pantograph] {
@@ -434,22 +433,6 @@ mod random_tracks {
     }
 }
 
-/// The pantograph objective's energy of a plan (above the standstill draw, as the planner counts
-/// it), J: each step's wheel force through the chain table, under the catenary.
-fn pantograph_energy(veh: &Vehicle, map: &railwatt_core::planner::optimal::PantographMap, p: &railwatt_core::planner::Plan) -> f64 {
-    p.steps
-        .iter()
-        // standing at a stop draws the standstill power alone
-        .filter(|st| st.ds > 0.0)
-        .map(|st| {
-            let a = (st.v1 * st.v1 - st.v0 * st.v0) / (2.0 * st.ds);
-            let vm = 0.5 * (st.v0 + st.v1);
-            let f: f64 = veh.step_forces(a, vm, st.tunnel, st.gradient_permille, st.radius).iter().sum();
-            (map.power(vm, f) - map.standstill_w()) * st.dt
-        })
-        .sum()
-}
-
 /// The pantograph objective against the reference DP (its controls with levels of the force, as
 /// the chain's table needs: see `reference_dp::reference_with`) on the regional train (T01) and the
 /// metro (T03), on the planner's grid and on the grid halved in space and speed. The plain
@@ -461,7 +444,7 @@ fn pantograph_energy(veh: &Vehicle, map: &railwatt_core::planner::optimal::Panto
 /// own steps through the plain table, pulses and all, so the pulses must be driven to count.
 #[test]
 fn the_pantograph_objective_matches_the_reference_on_its_grid_and_the_halved_one() {
-    use railwatt_core::planner::optimal::{Objective, PantographMap, StepCost};
+    use railwatt_core::planner::optimal::{Objective, StepCost};
     let graded = [("A", 0.0, 120.0, 0.0), ("", 1.0, 120.0, 10.0), ("", 2.0, 120.0, 10.0), ("B", 3.0, 120.0, -5.0)];
     let regional = |rows: &[(&str, f64, f64, f64)], margin: f64| {
         let veh = Vehicle::from_spec(&train("regional_emu_15kv").vehicle);
@@ -475,16 +458,11 @@ fn the_pantograph_objective_matches_the_reference_on_its_grid_and_the_halved_one
         ("metro_750v", "Yizhuang section 1", yizhuang_first_section(), 1e-3),
     ] {
         let t = train(tn);
-        let g = common::topology(t.topology.as_deref().unwrap());
-        let bare = railwatt_core::spec::SimulationOptions { storage: railwatt_core::spec::StorageChoice::None, ..Default::default() };
-        let map = PantographMap::new(&railwatt_core::Model::compile(&t, &g, &bare).unwrap(), false).unwrap();
+        let map = pantograph_map(&t);
         let veh = Vehicle::from_spec(&t.vehicle);
         let cost = StepCost::Pantograph(&map);
         let (tr, er) = reference_dp::reference_with(&veh, &k, 0.05, (12, 20), 5.0, |g, kk, v0, v1, ds, dt, _| cost.energy(&veh, g, kk, v0, v1, ds, dt).0);
-        let (tx, ex) = reference_dp::reference_with(&veh, &k, 0.05, (12, 20), 5.0, |g, kk, v0, v1, ds, dt, (lo, hi)| {
-            let acc = |end: f64| (end * end - v0 * v0) / (2.0 * ds);
-            cost.relaxed_energy(&veh, g, kk, v0, v1, ds, dt, (acc(lo), acc(hi))).0
-        });
+        let (tx, ex) = reference_dp::reference_with(&veh, &k, 0.05, (12, 20), 5.0, reference_dp::pulsed(&veh, cost));
         let mut on_grid = None;
         for (step, dv) in [(5.0, 0.05), (2.5, 0.025)] {
             let opts = PlanOptions { mode: Mode::EnergyOptimal, objective: Objective::Pantograph, max_step_m: step, speed_step_mps: dv, ..Default::default() };
@@ -520,7 +498,7 @@ fn the_pantograph_objective_matches_the_reference_on_its_grid_and_the_halved_one
 /// running time, and keep the total within the tolerance of a single section's time.
 #[test]
 fn a_total_running_time_matches_the_reference_for_both_objectives() {
-    use railwatt_core::planner::optimal::{Objective, PantographMap, StepCost};
+    use railwatt_core::planner::optimal::{Objective, StepCost};
     // a flat section and a graded one, whose descent saves time cheaply
     let k = track_csv(
         "stop,distance_km,speed_limit_kmh,height_m,travel_time_s,stopping_time_min\n\
@@ -533,9 +511,7 @@ fn a_total_running_time_matches_the_reference_for_both_objectives() {
     );
     let t = train("regional_emu_15kv");
     let veh = Vehicle::from_spec(&t.vehicle);
-    let g = common::topology(t.topology.as_deref().unwrap());
-    let bare = railwatt_core::spec::SimulationOptions { storage: railwatt_core::spec::StorageChoice::None, ..Default::default() };
-    let map = PantographMap::new(&railwatt_core::Model::compile(&t, &g, &bare).unwrap(), false).unwrap();
+    let map = pantograph_map(&t);
     let running = |p: &railwatt_core::planner::Plan| p.sections.iter().map(|s| s.achieved_s).sum::<f64>();
     let all_out = running(&plan(&veh, &k, &PlanOptions { mode: Mode::AllOut, ..Default::default() }).unwrap());
     let margin = 20.0;
@@ -553,10 +529,7 @@ fn a_total_running_time_matches_the_reference_for_both_objectives() {
             }
             Objective::Pantograph => {
                 // on the pulsed costs, as the single-section check
-                let r = reference_dp::reference_total_with(&veh, &k, 0.05, (12, 20), 5.0, total, |g, kk, v0, v1, ds, dt, (lo, hi)| {
-                    let acc = |end: f64| (end * end - v0 * v0) / (2.0 * ds);
-                    cost.relaxed_energy(&veh, g, kk, v0, v1, ds, dt, (acc(lo), acc(hi))).0
-                });
+                let r = reference_dp::reference_total_with(&veh, &k, 0.05, (12, 20), 5.0, total, reference_dp::pulsed(&veh, cost));
                 (pantograph_energy(&veh, &map, &p), prices[0] * 1e3 + map.standstill_w(), r)
             }
         };

@@ -29,6 +29,30 @@ pub fn train(name: &str) -> TrainSpec {
     railwatt_core::spec::from_json("train", &train_json(name)).expect("library train parses")
 }
 
+/// The pantograph objective's table of a library train's chain: its own topology (T01 where it
+/// names none), no storage.
+pub fn pantograph_map(t: &TrainSpec) -> railwatt_core::planner::optimal::PantographMap {
+    let bare = SimulationOptions { storage: railwatt_core::spec::StorageChoice::None, ..Default::default() };
+    let model = Model::compile(t, &topology(t.topology.as_deref().unwrap_or("T01")), &bare).expect("library train compiles");
+    railwatt_core::planner::optimal::PantographMap::new(&model, false).expect("the chain's table")
+}
+
+/// The pantograph objective's energy of a plan (above the standstill draw, as the planner counts
+/// it), J: each step's wheel force through the chain table, under the catenary.
+pub fn pantograph_energy(veh: &railwatt_core::vehicle::Vehicle, map: &railwatt_core::planner::optimal::PantographMap, p: &railwatt_core::planner::Plan) -> f64 {
+    p.steps
+        .iter()
+        // standing at a stop draws the standstill power alone
+        .filter(|st| st.ds > 0.0)
+        .map(|st| {
+            let a = (st.v1 * st.v1 - st.v0 * st.v0) / (2.0 * st.ds);
+            let vm = 0.5 * (st.v0 + st.v1);
+            let f: f64 = veh.step_forces(a, vm, st.tunnel, st.gradient_permille, st.radius).iter().sum();
+            (map.power(vm, f) - map.standstill_w()) * st.dt
+        })
+        .sum()
+}
+
 pub fn topology(name: &str) -> TopologySpec {
     railwatt_core::spec::from_json("topology", &topology_json(name)).expect("library topology parses")
 }

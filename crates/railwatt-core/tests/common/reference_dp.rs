@@ -2,6 +2,7 @@
 //! from the planner's own (shared by the tests and the family benchmark).
 
 use railwatt_core::planner::line::{Line, SectionGrid};
+use railwatt_core::planner::optimal::StepCost;
 use railwatt_core::planner::section::{DriveParams, Driver, SectionRun};
 use railwatt_core::vehicle::Vehicle;
 
@@ -24,6 +25,16 @@ pub fn wheel(veh: &Vehicle) -> impl Fn(&SectionGrid, usize, f64, f64, f64, f64, 
         let a = (v1 - v0) / dt;
         let f: f64 = veh.step_forces(a, 0.5 * (v0 + v1), g.tunnel[kk], g.gradient_permille[kk], g.radius[kk]).iter().sum();
         f.max(0.0) * ds
+    }
+}
+
+/// The energy of a step priced as the planner prices it for `cost` when it may pulse within what
+/// the train can do ([`railwatt_core::planner::optimal::StepCost::relaxed_energy`]): the relaxed
+/// problem, whose optimum finer and finer alternation approaches, for [`reference_with`].
+pub fn pulsed<'a>(veh: &'a Vehicle, cost: StepCost<'a>) -> impl Fn(&SectionGrid, usize, f64, f64, f64, f64, (f64, f64)) -> f64 + 'a {
+    move |g: &SectionGrid, kk: usize, v0: f64, v1: f64, ds: f64, dt: f64, (lo, hi): (f64, f64)| -> f64 {
+        let acc = |end: f64| (end * end - v0 * v0) / (2.0 * ds);
+        cost.relaxed_energy(veh, g, kk, v0, v1, ds, dt, (acc(lo), acc(hi))).0
     }
 }
 
