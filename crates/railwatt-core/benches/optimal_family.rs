@@ -13,7 +13,7 @@
 
 mod common;
 
-use common::{lib, pantograph_energy, pantograph_map, pathological_climb, reference_dp};
+use common::{energy_price_w, lib, pantograph_energy, pantograph_map, pathological_climb, reference_dp};
 use railwatt_core::planner::optimal::{Objective, PantographMap, StepCost};
 use railwatt_core::planner::{plan, plan_with, Mode, Plan, PlanOptions};
 use railwatt_core::spec::track::{TrackRow, TrackSpec};
@@ -130,8 +130,7 @@ fn energy(veh: &Vehicle, chain: Option<&PantographMap>, p: &Plan) -> f64 {
 /// Energy of plan `p` moved to running time `t` with its time price, J.
 fn at_time(veh: &Vehicle, chain: Option<&PantographMap>, p: &Plan, t: f64) -> f64 {
     let s = &p.sections[0];
-    let lambda = s.time_price_kw.unwrap_or(0.0) * 1e3 + chain.map_or(0.0, PantographMap::standstill_w);
-    energy(veh, chain, p) + lambda * (s.achieved_s - t)
+    energy(veh, chain, p) + energy_price_w(chain, s.time_price_kw.unwrap_or(0.0)) * (s.achieved_s - t)
 }
 
 /// Plans one section for `1 + margin` times its all-out time, at the wheel or, with the train's

@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{assert_balanced, library_track, pantograph_energy, pantograph_map, reference_dp, topology_json, track_csv, train, train_json};
+use common::{assert_balanced, energy_price_w, library_track, pantograph_energy, pantograph_map, reference_dp, topology_json, track_csv, train, train_json};
 use railwatt_core::planner::{plan, Mode, PlanOptions};
 use railwatt_core::vehicle::Vehicle;
 
@@ -105,7 +105,7 @@ fn against_reference(tn: &str, k: &railwatt_core::spec::track::TrackSpec, what: 
     let (tr, er) = reference_dp::reference(&veh, k, 0.05, 24, 5.0);
     // at equal running time: the planner's energy moved to the reference's time with its time
     // price (dE/dT = -lambda at the optimum; the times differ by a fraction of a second)
-    let lambda = s.time_price_kw.unwrap() * 1e3;
+    let lambda = energy_price_w(None, s.time_price_kw.unwrap());
     let ep = p.energy_wheel_traction_j + lambda * (s.achieved_s - tr);
     println!(
         "{what}: planner {:.4} kWh in {:.2} s ({ms:.0} ms; {:.4} kWh at the reference's time), reference {:.4} kWh in {tr:.2} s: {:+.3} %",
@@ -470,7 +470,7 @@ fn the_pantograph_objective_matches_the_reference_on_its_grid_and_the_halved_one
             let s = &p.sections[0];
             // at the references' times, with the planner's price (that of the energy above the
             // standstill draw)
-            let lambda = s.time_price_kw.unwrap() * 1e3 + map.standstill_w();
+            let lambda = energy_price_w(Some(&map), s.time_price_kw.unwrap());
             let at = |t: f64| pantograph_energy(&veh, &map, &p) + lambda * (s.achieved_s - t);
             let (e, ep) = (at(tr), at(tx));
             println!(
@@ -524,13 +524,15 @@ fn a_total_running_time_matches_the_reference_for_both_objectives() {
         let prices: Vec<f64> = p.sections.iter().map(|s| s.time_price_kw.unwrap()).collect();
         assert!(prices.iter().all(|&x| x == prices[0]), "one time price: {prices:?}");
         let (e, lambda, (tr, er)) = match objective {
-            Objective::Wheel => {
-                (p.energy_wheel_traction_j, prices[0] * 1e3, reference_dp::reference_total_with(&veh, &k, 0.05, (24, 0), 5.0, total, reference_dp::wheel(&veh)))
-            }
+            Objective::Wheel => (
+                p.energy_wheel_traction_j,
+                energy_price_w(None, prices[0]),
+                reference_dp::reference_total_with(&veh, &k, 0.05, (24, 0), 5.0, total, reference_dp::wheel(&veh)),
+            ),
             Objective::Pantograph => {
                 // on the pulsed costs, as the single-section check
                 let r = reference_dp::reference_total_with(&veh, &k, 0.05, (12, 20), 5.0, total, reference_dp::pulsed(&veh, cost));
-                (pantograph_energy(&veh, &map, &p), prices[0] * 1e3 + map.standstill_w(), r)
+                (pantograph_energy(&veh, &map, &p), energy_price_w(Some(&map), prices[0]), r)
             }
         };
         let achieved = running(&p);

@@ -31,7 +31,7 @@ mod tests_common;
 
 // for the energy-optimal family benchmark; the other benchmarks leave them unused
 #[allow(unused_imports)]
-pub use tests_common::{pantograph_energy, pantograph_map, pathological_climb, reference_dp, topology, train};
+pub use tests_common::{energy_price_w, pantograph_energy, pantograph_map, pathological_climb, reference_dp, topology, train};
 
 /// A library track (the tests' CSV reader).
 pub fn track(name: &str) -> railwatt_core::spec::track::TrackSpec {

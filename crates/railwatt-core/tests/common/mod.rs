@@ -53,6 +53,14 @@ pub fn pantograph_energy(veh: &railwatt_core::vehicle::Vehicle, map: &railwatt_c
         .sum()
 }
 
+/// The time price (W) that moves a plan's energy along its running time (`dE = -lambda dT`), from
+/// a section's reported price (kW): with the train's `chain` (the pantograph objective, whose
+/// energy is counted above the standstill draw) that price plus the draw, the inverse of
+/// `StepCost::time_price`.
+pub fn energy_price_w(chain: Option<&railwatt_core::planner::optimal::PantographMap>, price_kw: f64) -> f64 {
+    price_kw * 1e3 + chain.map_or(0.0, railwatt_core::planner::optimal::PantographMap::standstill_w)
+}
+
 pub fn topology(name: &str) -> TopologySpec {
     railwatt_core::spec::from_json("topology", &topology_json(name)).expect("library topology parses")
 }
