@@ -12,9 +12,10 @@
 //! coasting and holding the speed included exactly. No structure is imposed: maximum traction,
 //! cruising and partial traction, coasting and braking come out of the optimisation, on any mix of
 //! gradients, curves, speed limits (with the train length), tunnels and neutral sections (no
-//! traction there). The cost-to-go is interpolated between speed states by cubics, bounded by the
-//! values of the cell (linear interpolation alone smears it a little at every step, and over the
-//! hundreds of steps of a coasting arc that biases the choice by tenths of a percent). The states
+//! traction there). The cost-to-go is interpolated between speed states by cubics, monotone
+//! between the values of the cell (linear interpolation alone smears it a little at every step,
+//! and over the hundreds of steps of a coasting arc that biases the choice by tenths of a
+//! percent; [`Dp::piece`]). The states
 //! span only the speeds from which the stop can still be reached. Speeds never exceed the all-out
 //! run's, which is both the braking envelope of the limits and what the train can reach at all.
 //!
@@ -1149,23 +1150,37 @@ impl<'a> Dp<'a> {
     }
 
     /// The cost-to-go of point `k` between its states `j` and `j + 1`. Where the cell and its two
-    /// neighbours are equally spaced (away from the bounds): the cubic through the four values,
-    /// kept between the cell's two (no new minima for the DP to seek out, and none at a kink of the
-    /// cost-to-go or next to an infeasible state); elsewhere linear. Linear alone averages
-    /// neighbours at every step, a numerical diffusion that over the hundreds of steps of a
-    /// coasting arc overrates it enough to choose a worse drive (seen at high time prices: 0.5 %
-    /// more energy than coasting mode).
+    /// neighbours are equally spaced (away from the bounds): the cubic through the four values
+    /// where it is monotone in the cell (its slopes at the cell's states of the cell's sign and
+    /// at most three times its difference: Fritsch and Carlson's condition), else the monotone
+    /// cubic of PCHIP (slopes the harmonic means of the differences either side, zero at an
+    /// extremum); either stays between the cell's two values. Elsewhere linear. Linear alone
+    /// averages neighbours at every step, a numerical diffusion that over the hundreds of steps of
+    /// a coasting arc overrates it enough to choose a worse drive (seen at high time prices: 0.5 %
+    /// more energy than coasting mode); the four-point cubic is exact for cubics. It used to be
+    /// kept within the cell by a clamp alone, which failed next to a wall of the cost-to-go (below
+    /// some speed the train only just crests a climb, at a crawl): there the cubic swings past the
+    /// cell, and the clamp held it at the lower value over nearly all of it, so that a drive
+    /// climbing along the wall seemed to lose a state's speed at every step for nothing, the more
+    /// so the shorter the steps (a freight section: 11 % too much energy, rising with each
+    /// halving). PCHIP everywhere cures that too, but its slopes are flatter wherever the
+    /// cost-to-go curves, and it diffuses: 0.02 % above coasting mode on a graded section.
     fn piece(&self, k: usize, j: usize) -> Piece {
         let (a, b) = (self.j[j], self.j[j + 1]);
-        if j >= self.first[k] + 2 && j + 3 < self.first[k + 1] {
+        let d = b - a;
+        if j >= self.first[k] + 2 && j + 3 < self.first[k + 1] && d.is_finite() {
             let (m, p) = (self.j[j - 1], self.j[j + 2]);
-            // the cubic through the nodes -1, 0, 1, 2
-            let c = [(-2.0 * m - 3.0 * a + 6.0 * b - p) / 6.0, 0.5 * (m - 2.0 * a + b), (3.0 * (a - b) + p - m) / 6.0];
+            // the slopes of the cubic through the nodes -1, 0, 1, 2 at 0 and 1
+            let (l0, l1) = ((-2.0 * m - 3.0 * a + 6.0 * b - p) / 6.0, (m - 6.0 * a + 3.0 * b + 2.0 * p) / 6.0);
+            let monotone = |x: f64| x * d >= 0.0 && x.abs() <= 3.0 * d.abs();
+            let harmonic = |x: f64, y: f64| if x * y > 0.0 { 2.0 * x * y / (x + y) } else { 0.0 };
+            let (d0, d1) = if monotone(l0) && monotone(l1) { (l0, l1) } else { (harmonic(a - m, d), harmonic(d, p - b)) };
+            let c = [d0, 3.0 * d - 2.0 * d0 - d1, d0 + d1 - 2.0 * d];
             if c.iter().all(|x| x.is_finite()) {
                 return Piece { a, b, c, lo: a.min(b), hi: a.max(b) };
             }
         }
-        Piece { a, b, c: [b - a, 0.0, 0.0], lo: f64::NEG_INFINITY, hi: f64::INFINITY }
+        Piece { a, b, c: [d, 0.0, 0.0], lo: f64::NEG_INFINITY, hi: f64::INFINITY }
     }
 
     /// The cost-to-go of every state for `lambda`.
