@@ -404,11 +404,12 @@ fn same_step(g: &SectionGrid, a: usize, b: usize) -> bool {
 
 /// The pantograph objective's partial levels: besides the speed states, a step may end at
 /// `i / PARTIAL_LEVELS` (`0 < i < PARTIAL_LEVELS`) of the way from coasting to full traction, and
-/// from coasting to full braking, in squared speed (so, nearly, at that fraction of the effort
-/// curve or of the brake). The chain's losses are not linear in the force, so a force the speed
-/// states cannot give is not as good as alternating between two they can; and the finer the steps,
-/// the fewer forces the states give (a step of `ds` metres from `v` to the next state needs
-/// `v dv / ds` of acceleration): without these levels the energy rose as the grid was refined.
+/// from coasting to the ED brake's limit or full braking ([`ed_share`]), in squared speed (so,
+/// nearly, at that fraction of the effort curve or of the ED brake). The chain's losses are not
+/// linear in the force, so a force the speed states cannot give is not as good as alternating
+/// between two they can; and the finer the steps, the fewer forces the states give (a step of
+/// `ds` metres from `v` to the next state needs `v dv / ds` of acceleration): without these
+/// levels the energy rose as the grid was refined.
 /// Twenty lie on every force line of the chain's table ([`MAP_NX`]: linear between its lines), so
 /// that between two levels the losses are linear in the force as the table has them. With ten,
 /// on every other line, the metro's section was 0.12 % above the reference on the planner's grid
@@ -416,6 +417,22 @@ fn same_step(g: &SectionGrid, a: usize, b: usize) -> bool {
 /// pulses ([`pulse`]) do not make them redundant: without levels, the regional section was 0.18 %
 /// above the reference, since the speed states alone give forces only in steps of `v dv / ds`.
 const PARTIAL_LEVELS: usize = (MAP_NX - 1) / 2;
+
+/// How far the braking levels of [`PARTIAL_LEVELS`] reach, as a share of the way from coasting to
+/// the full brake (step of `ds` metres from `v0`, ending at `coast` coasting and at `lowest` fully
+/// braked): up to the ED brake's limit where the full brake is stronger, since beyond it the
+/// friction brake takes the rest, which regenerates nothing and costs nothing at the pantograph.
+/// Spread over the full brake, the freight train's (779 kN, its ED brake 150 kN) had four levels
+/// inside the ED brake's range, and its descents cost 0.5 % more energy.
+fn ed_share(veh: &Vehicle, ds: f64, v0: f64, coast: f64, lowest: f64) -> f64 {
+    // the wheel force between coasting and the full brake (their mean speeds differ a little)
+    let full = veh.mass_eff * (coast * coast - lowest * lowest) / (2.0 * ds);
+    if full > 0.0 {
+        (veh.ed_brake_max(0.5 * (v0 + coast)) / full).clamp(0.0, 1.0)
+    } else {
+        1.0
+    }
+}
 
 /// The least speed that counts as moving where a standstill would be a dead end, m/s.
 const STALL_MPS: f64 = 1e-6;
@@ -1029,9 +1046,12 @@ impl<'a> Dp<'a> {
                 }
             }
             if matches!(self.cost, StepCost::Pantograph(_)) {
-                for end in [highest, lowest] {
-                    for i in 1..PARTIAL_LEVELS {
-                        let f = i as f64 / PARTIAL_LEVELS as f64;
+                let ed = ed_share(self.driver.veh, g.s[k + 1] - g.s[k], v0, coast, lowest);
+                for (end, share) in [(highest, 1.0), (lowest, ed)] {
+                    // the end itself is a transition of its own
+                    let last = if share < 1.0 { PARTIAL_LEVELS } else { PARTIAL_LEVELS - 1 };
+                    for i in 1..=last {
+                        let f = share * i as f64 / PARTIAL_LEVELS as f64;
                         let x = (coast * coast + f * (end * end - coast * coast)).max(0.0).sqrt();
                         if x > lo && x < hi {
                             emit(x, None);
