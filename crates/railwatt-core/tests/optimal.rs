@@ -452,17 +452,36 @@ fn the_pantograph_objective_matches_the_reference_on_its_grid_and_the_halved_one
         single_stop(rows, (all_out * (1.0 + margin)).round())
     };
     // the gap allowed: the 0.1 %
-    for (tn, what, k, gap) in [
+    let cases = [
         ("regional_emu_15kv", "flat 3 km", regional(&[("A", 0.0, 140.0, 0.0), ("B", 3.0, 140.0, 0.0)], 0.25), 1e-3),
         ("regional_emu_15kv", "+10 / 0 / -15 per mille", regional(&graded, 0.2), 1e-3),
         ("metro_750v", "Yizhuang section 1", yizhuang_first_section(), 1e-3),
-    ] {
+    ];
+    // the references, each case's two on a thread of its own (the pulsed one takes minutes)
+    let references: Vec<((f64, f64), (f64, f64))> = std::thread::scope(|scope| {
+        let runs: Vec<_> = cases
+            .iter()
+            .map(|(tn, _, k, _)| {
+                scope.spawn(move || {
+                    let t = train(tn);
+                    let map = pantograph_map(&t);
+                    let veh = Vehicle::from_spec(&t.vehicle);
+                    let cost = StepCost::Pantograph(&map);
+                    let plain =
+                        reference_dp::reference_with(&veh, k, 0.05, (12, 20), 5.0, |g, kk, v0, v1, ds, dt, _| cost.energy(&veh, g, kk, v0, v1, ds, dt).0);
+                    // a hundred levels each way: with twenty, spread over the full brake, too few
+                    // lie where the ED brake regenerates (a fifth to a half of the full brake at
+                    // speed), and the reference stayed up to 0.07 % above the planner
+                    (plain, reference_dp::reference_with(&veh, k, 0.05, (12, 100), 5.0, reference_dp::pulsed(&veh, cost)))
+                })
+            })
+            .collect();
+        runs.into_iter().map(|r| r.join().expect("a reference runs")).collect()
+    });
+    for ((tn, what, k, gap), ((tr, er), (tx, ex))) in cases.into_iter().zip(references) {
         let t = train(tn);
         let map = pantograph_map(&t);
         let veh = Vehicle::from_spec(&t.vehicle);
-        let cost = StepCost::Pantograph(&map);
-        let (tr, er) = reference_dp::reference_with(&veh, &k, 0.05, (12, 20), 5.0, |g, kk, v0, v1, ds, dt, _| cost.energy(&veh, g, kk, v0, v1, ds, dt).0);
-        let (tx, ex) = reference_dp::reference_with(&veh, &k, 0.05, (12, 20), 5.0, reference_dp::pulsed(&veh, cost));
         let mut on_grid = None;
         for (step, dv) in [(5.0, 0.05), (2.5, 0.025)] {
             let opts = PlanOptions { mode: Mode::EnergyOptimal, objective: Objective::Pantograph, max_step_m: step, speed_step_mps: dv, ..Default::default() };
