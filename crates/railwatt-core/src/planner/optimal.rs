@@ -423,7 +423,8 @@ const PARTIAL_LEVELS: usize = (MAP_NX - 1) / 2;
 /// braked): up to the ED brake's limit where the full brake is stronger, since beyond it the
 /// friction brake takes the rest, which regenerates nothing and costs nothing at the pantograph.
 /// Spread over the full brake, the freight train's (779 kN, its ED brake 150 kN) had four levels
-/// inside the ED brake's range, and its descents cost 0.5 % more energy.
+/// inside the ED brake's range, and the benchmark family's freight and high-speed sections cost
+/// 0.3-1.0 % more energy.
 fn ed_share(veh: &Vehicle, ds: f64, v0: f64, coast: f64, lowest: f64) -> f64 {
     // the wheel force between coasting and the full brake (their mean speeds differ a little)
     let full = veh.mass_eff * (coast * coast - lowest * lowest) / (2.0 * ds);
