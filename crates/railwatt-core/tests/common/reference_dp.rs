@@ -145,8 +145,12 @@ impl<'a> Section<'a> {
         }
         let i = ((v / self.h).floor() as usize).min(sp.len() - 2);
         let w = ((v - sp[i]) / (sp[i + 1] - sp[i])).clamp(0.0, 1.0);
+        // on a state, its own value: an infeasible neighbour (infinite) would make it NaN, which
+        // the minimum then passes over
         if w == 0.0 {
             j[i]
+        } else if w == 1.0 {
+            j[i + 1]
         } else {
             (1.0 - w) * j[i] + w * j[i + 1]
         }
