@@ -164,9 +164,8 @@ fn measure(veh: &Vehicle, k0: &TrackSpec, margin: f64, halve: bool, reference: b
     let reference = reference.then(|| {
         let (tr, er) = match chain {
             None => reference_dp::reference(veh, &k, 0.05, 24, 5.0),
-            // on the pulsed costs, as the tests; a hundred levels each way, so that even where the
-            // ED brake is a fifth of the full brake a score of them lie where braking regenerates
-            Some(m) => reference_dp::reference_with(veh, &k, 0.05, (12, 100), 5.0, reference_dp::pulsed(veh, StepCost::Pantograph(m))),
+            // on the pulsed costs, as the tests
+            Some(m) => reference_dp::reference_with(veh, &k, 0.05, reference_dp::PULSED_CONTROLS, 5.0, reference_dp::pulsed(veh, StepCost::Pantograph(m))),
         };
         gap(at_time(veh, chain, &p, tr), er)
     });

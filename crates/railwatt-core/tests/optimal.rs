@@ -469,10 +469,7 @@ fn the_pantograph_objective_matches_the_reference_on_its_grid_and_the_halved_one
                     let cost = StepCost::Pantograph(&map);
                     let plain =
                         reference_dp::reference_with(&veh, k, 0.05, (12, 20), 5.0, |g, kk, v0, v1, ds, dt, _| cost.energy(&veh, g, kk, v0, v1, ds, dt).0);
-                    // a hundred levels each way: with twenty, spread over the full brake, too few
-                    // lie where the ED brake regenerates (a fifth to a half of the full brake at
-                    // speed), and the reference stayed up to 0.07 % above the planner
-                    (plain, reference_dp::reference_with(&veh, k, 0.05, (12, 100), 5.0, reference_dp::pulsed(&veh, cost)))
+                    (plain, reference_dp::reference_with(&veh, k, 0.05, reference_dp::PULSED_CONTROLS, 5.0, reference_dp::pulsed(&veh, cost)))
                 })
             })
             .collect();

@@ -28,6 +28,12 @@ pub fn wheel(veh: &Vehicle) -> impl Fn(&SectionGrid, usize, f64, f64, f64, f64, 
     }
 }
 
+/// The controls of [`reference_with`] for the pantograph objective against the pulsed costs
+/// ([`pulsed`]): a hundred levels each way, since with twenty, spread over the full brake, too few
+/// lie where the ED brake regenerates (a fifth of the full brake on the freight train, a fifth to
+/// two fifths on the high-speed one) and the reference stayed up to 1.1 % above the planner.
+pub const PULSED_CONTROLS: (usize, usize) = (12, 100);
+
 /// The energy of a step priced as the planner prices it for `cost` when it may pulse within what
 /// the train can do ([`railwatt_core::planner::optimal::StepCost::relaxed_energy`]): the relaxed
 /// problem, whose optimum finer and finer alternation approaches, for [`reference_with`].
