@@ -392,8 +392,13 @@ fn reach(driver: &Driver, g: &SectionGrid, u: &[f64], k: usize, v0: f64) -> Reac
 }
 
 /// Whether steps `a` and `b` have the same length and track, so that the same speeds reach the same.
+/// The lengths agree to the rounding of the positions: the equal steps of a stretch of the grid
+/// (`s[0] + i (s[n] - s[0]) / n`) differ in the last bits of their positions, and compared bit for
+/// bit, on a section that starts at an odd position, the runs of alike steps were a step long: a
+/// family section priced half its transitions afresh instead of an eighth.
 fn same_step(g: &SectionGrid, a: usize, b: usize) -> bool {
-    g.s[a + 1] - g.s[a] == g.s[b + 1] - g.s[b]
+    let rounding = 8.0 * f64::EPSILON * g.s[a + 1].abs().max(g.s[b + 1].abs());
+    ((g.s[a + 1] - g.s[a]) - (g.s[b + 1] - g.s[b])).abs() <= rounding
         && g.f_static[a] == g.f_static[b]
         && g.gradient_permille[a] == g.gradient_permille[b]
         && g.radius[a] == g.radius[b]
@@ -523,8 +528,9 @@ const CHUNK_POINTS: usize = 128;
 
 /// What the steps of one kind ([`same_step`]) reach from one multiple of the speed step, and what
 /// they cost to each end speed met so far ([`Kept`]): a run of such steps, most of a section, then
-/// computes each once. Bit for bit what the step computes, since a step's cost depends on its
-/// kind, start and end speed alone.
+/// computes each once. What the run's first step computes, since a step's cost depends on its
+/// kind, start and end speed alone; the run's other steps differ from it only in the rounding of
+/// their lengths (about 1e-11 of them), far below the table's single precision.
 #[derive(Default)]
 struct Alike {
     reach: Option<(f64, f64, f64)>,
