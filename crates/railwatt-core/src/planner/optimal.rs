@@ -1517,6 +1517,13 @@ fn score(dt: f64, energy_j: f64, lambda: f64, tol: f64) -> (u8, f64) {
 /// At most this many re-centrings of the band on the fine solution.
 const BAND_ROUNDS: usize = 4;
 
+/// A re-centring that improves the drive (its energy at the target time) by less than this share
+/// ends the band rounds. In the family, the wheel sections that needed more than one round took
+/// about 63 % of the wheel objective's planning time; the first re-centring gained a median 3.4e-5
+/// (up to 0.55 on one section), the later ones a median 6e-7 and at most 1.4e-4, their drives
+/// touching the band's edge at a few points among near-equivalent ones.
+const ROUND_GAIN: f64 = 1e-5;
+
 /// Where the time price search starts: about 3 W per kg, typical of regional trains.
 fn lambda_start(driver: &Driver) -> f64 {
     3.0 * driver.veh.mass.max(1.0)
@@ -1610,6 +1617,10 @@ fn plan_group(driver: &Driver, line: &Line, cases: &[Case], total: f64, cost: St
                 let t: f64 = sols.iter().map(|s| s.run.time_s).sum();
                 let e: f64 = sols.iter().map(|s| s.energy_j).sum();
                 let sc = score(t - total, e, lambda, tol);
+                // a re-centred band whose drive is not better by ROUND_GAIN than the best so far:
+                // the drive only moves among near-equivalent ones along the band's edge
+                let stalled = round > 1 && best.as_ref().is_some_and(|b| b.0 .0 == sc.0 && sc.0 < 2 && b.0 .1 - sc.1 < ROUND_GAIN * b.0 .1.abs());
+                let done = done || stalled;
                 if best.as_ref().is_none_or(|b| sc < b.0) {
                     best = Some((sc, sols));
                 }
