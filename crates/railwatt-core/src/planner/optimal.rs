@@ -1600,7 +1600,6 @@ fn plan_group(driver: &Driver, line: &Line, cases: &[Case], total: f64, cost: St
                 }
                 let Some((_, lam, sols)) = fit.closest() else { break };
                 let touching = cases.iter().zip(&bands).zip(&sols).any(|((c, b), s)| touches(&c.all_out.v, b, &s.run.v));
-                let done = round == BAND_ROUNDS || w.is_infinite() || !touching;
                 lambda = lam;
                 // a time price far from the coarse level's (where that kept its time): the band
                 // held the fine level in another basin (near-equivalent drives on long sections
@@ -1620,7 +1619,7 @@ fn plan_group(driver: &Driver, line: &Line, cases: &[Case], total: f64, cost: St
                 // a re-centred band whose drive is not better by ROUND_GAIN than the best so far:
                 // the drive only moves among near-equivalent ones along the band's edge
                 let stalled = round > 1 && best.as_ref().is_some_and(|b| b.0 .0 == sc.0 && sc.0 < 2 && b.0 .1 - sc.1 < ROUND_GAIN * b.0 .1.abs());
-                let done = done || stalled;
+                let done = round == BAND_ROUNDS || w.is_infinite() || !touching || stalled;
                 if best.as_ref().is_none_or(|b| sc < b.0) {
                     best = Some((sc, sols));
                 }
