@@ -509,15 +509,25 @@ struct Transition {
 }
 
 /// The transitions of the states of points `k0..k1` (states from `s0` on): those of state
-/// `s0 + l` are `table[t_first[l]..t_first[l + 1]]`, those that end on a state first, those
-/// between two from `t_between[l]` on (the pass interpolates only these).
+/// `s0 + l` are where `spans[l]` says in `table`.
 struct Chunk {
     k0: usize,
     k1: usize,
     s0: usize,
-    t_first: Vec<u32>,
-    t_between: Vec<u32>,
+    spans: Vec<Span>,
     table: Vec<Transition>,
+}
+
+/// Where a state's transitions lie in its [`Chunk`]'s table: `first..between` end on a state,
+/// `between..end` between two (the pass interpolates only these); a transition's `j` plus
+/// `shift` (modulo 2^32) is the state index, since states of alike steps share their
+/// transitions, kept once with `j` counted in multiples of the speed step ([`touched`]).
+#[derive(Clone, Copy)]
+struct Span {
+    first: u32,
+    between: u32,
+    end: u32,
+    shift: u32,
 }
 
 /// The points of a [`Chunk`], built apart and in parallel: each chunk starts what it keeps of its
@@ -533,8 +543,22 @@ const CHUNK_POINTS: usize = 128;
 /// their lengths (about 1e-11 of them), far below the table's single precision.
 #[derive(Default)]
 struct Alike {
-    reach: Option<(f64, f64, f64)>,
+    /// The raw reach ([`raw_reach`]) and the braking levels' share ([`Dp::ed`]).
+    reach: Option<((f64, f64, f64), f64)>,
     costs: Vec<Kept>,
+    /// Where the run's transitions from this multiple are kept, once it is seen that they
+    /// repeat ([`touched`]): their span, `shift` aside.
+    repeat: Option<Span>,
+}
+
+/// The multiples of the speed step that the transitions of a step reaching `r` can touch (with
+/// one to spare either side): where they are all states of the next point, its bounds clip
+/// nothing and every end speed lies between two of them. Every point of a run of alike steps
+/// then gives a multiple of the speed step the same transitions: the same end speeds, costs,
+/// cells and weights, only the state indices move with the band. They are kept once
+/// ([`Span::shift`]): the table is a fraction of its size and built in a fraction of the time.
+fn touched(r: &Reach, dv: f64) -> (f64, f64) {
+    ((r.lowest / dv).floor() - 1.0, (r.top / dv).ceil() + 1.0)
 }
 
 /// A step's cost to one end speed (its bits), as [`Transition`] keeps it, and where that speed
@@ -561,6 +585,7 @@ impl Alike {
     fn clear(&mut self) {
         self.reach = None;
         self.costs.clear();
+        self.repeat = None;
     }
 
     /// What is kept for `v1`. The end speeds come in the same order from step to step, so the
@@ -576,12 +601,14 @@ impl Alike {
         Some(self.costs[i])
     }
 
-    /// Keeps `k` (up to [`ALIKE_COSTS`]).
-    fn keep(&mut self, next: &mut usize, k: Kept) {
-        if self.costs.len() < ALIKE_COSTS {
+    /// Keeps `k` (up to [`ALIKE_COSTS`]); whether it did.
+    fn keep(&mut self, next: &mut usize, k: Kept) -> bool {
+        let room = self.costs.len() < ALIKE_COSTS;
+        if room {
             self.costs.push(k);
             *next = self.costs.len();
         }
+        room
     }
 }
 
@@ -613,6 +640,23 @@ impl Multiples {
     fn multiple(&self, j: usize) -> Option<u32> {
         let i = j.checked_sub(self.base)?;
         (i + 1 < (self.hi - self.lo + 1) as usize).then(|| self.lo + i as u32)
+    }
+
+    /// Where state `j` is among the multiples (counted from `lo`), if it is one.
+    #[inline]
+    fn index(&self, j: usize) -> Option<u32> {
+        let i = j.checked_sub(self.base)?;
+        (i <= (self.hi - self.lo) as usize).then_some(i as u32)
+    }
+
+    /// Whether the multiples `lo..=hi` ([`touched`]) are all states here.
+    fn cover(&self, (lo, hi): (f64, f64)) -> bool {
+        lo >= self.lo as f64 && hi <= self.hi as f64
+    }
+
+    /// The [`Span::shift`] of transitions whose `j` counts multiples here.
+    fn shift(&self) -> u32 {
+        (self.base as u32).wrapping_sub(self.lo)
     }
 }
 
@@ -1016,11 +1060,21 @@ impl<'a> Dp<'a> {
         Some((self.first[k] + i, w))
     }
 
+    /// The share of the way to the full brake that step `k`'s braking levels reach from `v0`
+    /// ([`ed_share`]; the wheel objective has none).
+    fn ed(&self, k: usize, v0: f64, r: &Reach) -> f64 {
+        match self.cost {
+            StepCost::Wheel => 1.0,
+            StepCost::Pantograph(_) => ed_share(self.driver.veh, self.grid.s[k + 1] - self.grid.s[k], v0, r.coast, r.lowest),
+        }
+    }
+
     /// The end speeds step `k` can reach from `v0` (`r`: its [`Reach`]), handed to `emit` with the
     /// global index of the state where the speed is one: full traction, the service brake,
     /// coasting, holding the speed, and every state of the next point in between; for the pantograph
-    /// objective also the partial-traction levels ([`PARTIAL_LEVELS`]).
-    fn transitions(&self, k: usize, v0: f64, r: Reach, mut emit: impl FnMut(f64, Option<usize>)) {
+    /// objective also the partial-traction levels ([`PARTIAL_LEVELS`]), the braking ones up to the
+    /// share `ed` of the full brake ([`Dp::ed`]).
+    fn transitions(&self, k: usize, v0: f64, r: Reach, ed: f64, mut emit: impl FnMut(f64, Option<usize>)) {
         let g = self.grid;
         let n = g.steps();
         let next = self.states(k + 1);
@@ -1053,7 +1107,6 @@ impl<'a> Dp<'a> {
                 }
             }
             if matches!(self.cost, StepCost::Pantograph(_)) {
-                let ed = ed_share(self.driver.veh, g.s[k + 1] - g.s[k], v0, coast, lowest);
                 for (end, share) in [(highest, 1.0), (lowest, ed)] {
                     // the end itself is a transition of its own
                     let last = if share < 1.0 { PARTIAL_LEVELS } else { PARTIAL_LEVELS - 1 };
@@ -1098,9 +1151,9 @@ impl<'a> Dp<'a> {
             StepCost::Wheel => 10,
             StepCost::Pantograph(_) => 10 + 2 * PARTIAL_LEVELS,
         };
-        let mut c =
-            Chunk { k0, k1, s0, t_first: Vec::with_capacity(states + 1), t_between: Vec::with_capacity(states), table: Vec::with_capacity(per_state * states) };
+        let mut c = Chunk { k0, k1, s0, spans: Vec::with_capacity(states), table: Vec::with_capacity(per_state * states) };
         let mut between = Vec::new();
+        let n = self.grid.steps();
         // what a step reaches and costs from each multiple of `dv`, kept while the steps stay
         // alike (most of a section: equal steps on one gradient)
         let mut alike: Vec<Alike> = Vec::new();
@@ -1111,25 +1164,35 @@ impl<'a> Dp<'a> {
             }
             let multiples = Multiples::of(self, k + 1);
             for s in self.first[k]..self.first[k + 1] {
-                c.t_first.push(c.table.len() as u32);
+                let start = c.table.len();
                 let v0 = self.speed[s];
                 let i = (v0 / self.dv).round();
+                let with_ed = |raw| (raw, self.ed(k, v0, &capped_reach(self.grid, self.u, k, raw)));
                 // only the multiple itself: a bound a hair off it reaches and costs a hair
                 // differently (and what is kept is the same however the points are run)
-                let (raw, mut kept) = if v0 == i * self.dv {
+                let ((raw, ed), mut kept) = if v0 == i * self.dv {
                     let i = i as usize;
                     if alike.len() <= i {
                         alike.resize_with(i + 1, Alike::default);
                     }
                     let a = &mut alike[i];
-                    (*a.reach.get_or_insert_with(|| raw_reach(self.driver, self.grid, k, v0)), Some(a))
+                    (*a.reach.get_or_insert_with(|| with_ed(raw_reach(self.driver, self.grid, k, v0))), Some(a))
                 } else {
-                    (raw_reach(self.driver, self.grid, k, v0), None)
+                    (with_ed(raw_reach(self.driver, self.grid, k, v0)), None)
                 };
                 let r = capped_reach(self.grid, self.u, k, raw);
+                // where the transitions repeat along the run: not to the stop, nor from
+                // standstill, nor under the all-out cap
+                let repeats = k + 1 < n && v0 > 0.0 && r.highest == r.top && multiples.as_ref().is_some_and(|m| m.cover(touched(&r, self.dv)));
+                if let (true, Some(span), Some(m)) = (repeats, kept.as_deref().and_then(|a| a.repeat), &multiples) {
+                    c.spans.push(Span { shift: m.shift(), ..span });
+                    continue;
+                }
                 let within = r.accelerations(v0, ds);
                 let mut next = 0;
-                self.transitions(k, v0, r, |v1, at| {
+                // whether every cost was kept, so that the steps after would find them all
+                let mut all_kept = true;
+                self.transitions(k, v0, r, ed, |v1, at| {
                     let found = kept.as_deref().and_then(|a| a.find(&mut next, v1));
                     // where the end speed lies: a state, the cell kept (where its multiples are
                     // states here too: the same cell and weight as located), or located
@@ -1146,7 +1209,7 @@ impl<'a> Dp<'a> {
                             if let Some(a) = kept.as_deref_mut() {
                                 let inner = at.is_none() && w > 0.0 && w < 1.0;
                                 let cell = multiples.as_ref().and_then(|m| m.multiple(j)).filter(|_| inner).unwrap_or(NO_CELL);
-                                a.keep(&mut next, Kept { v1: v1.to_bits(), e, dt, cell, w });
+                                all_kept &= a.keep(&mut next, Kept { v1: v1.to_bits(), e, dt, cell, w });
                             }
                             (e, dt)
                         }
@@ -1158,11 +1221,21 @@ impl<'a> Dp<'a> {
                         c.table.push(t);
                     }
                 });
-                c.t_between.push(c.table.len() as u32);
+                let mut span = Span { first: start as u32, between: c.table.len() as u32, end: 0, shift: 0 };
                 c.table.append(&mut between);
+                span.end = c.table.len() as u32;
+                // the first of a run whose transitions repeat: counted in multiples from here on
+                if let (true, true, Some(a), Some(m)) = (repeats, all_kept, kept, &multiples) {
+                    let own = &mut c.table[start..];
+                    if own.iter().all(|t| m.index(t.j as usize).is_some()) {
+                        own.iter_mut().for_each(|t| t.j = t.j.wrapping_sub(m.shift()));
+                        span.shift = m.shift();
+                        a.repeat = Some(span);
+                    }
+                }
+                c.spans.push(span);
             }
         }
-        c.t_first.push(c.table.len() as u32);
         c
     }
 
@@ -1224,13 +1297,12 @@ impl<'a> Dp<'a> {
                 pieces.extend((f1..f2 - 1).map(|j| self.piece(k + 1, j)));
                 for s in self.first[k]..self.first[k + 1] {
                     let mut best = f64::INFINITY;
-                    let l = s - c.s0;
-                    let (a, m, b) = (c.t_first[l] as usize, c.t_between[l] as usize, c.t_first[l + 1] as usize);
-                    for t in &c.table[a..m] {
-                        best = best.min(t.e as f64 + lambda * t.dt as f64 + self.j[t.j as usize]);
+                    let Span { first, between, end, shift } = c.spans[s - c.s0];
+                    for t in &c.table[first as usize..between as usize] {
+                        best = best.min(t.e as f64 + lambda * t.dt as f64 + self.j[t.j.wrapping_add(shift) as usize]);
                     }
-                    for t in &c.table[m..b] {
-                        best = best.min(t.e as f64 + lambda * t.dt as f64 + pieces[t.j as usize - f1].at(t.w as f64));
+                    for t in &c.table[between as usize..end as usize] {
+                        best = best.min(t.e as f64 + lambda * t.dt as f64 + pieces[t.j.wrapping_add(shift) as usize - f1].at(t.w as f64));
                     }
                     self.j[s] = best;
                 }
@@ -1252,7 +1324,7 @@ impl<'a> Dp<'a> {
             let mut best = (f64::INFINITY, 0.0);
             let r = reach(self.driver, g, self.u, k, v0);
             let within = r.accelerations(v0, ds);
-            self.transitions(k, v0, r, |v1, at| {
+            self.transitions(k, v0, r, self.ed(k, v0, &r), |v1, at| {
                 if let Some((j, w)) = at.map(|j| (j, 0.0)).or_else(|| self.locate(k + 1, v1)) {
                     let dt = step_time(ds, v0, v1);
                     let (ek, _) = self.cost.relaxed_energy(veh, g, k, v0, v1, ds, dt, within);
