@@ -638,8 +638,7 @@ impl Multiples {
     /// The multiple whose state is `j`, where `j` and `j + 1` are both multiples here.
     #[inline]
     fn multiple(&self, j: usize) -> Option<u32> {
-        let i = j.checked_sub(self.base)?;
-        (i + 1 < (self.hi - self.lo + 1) as usize).then(|| self.lo + i as u32)
+        self.index(j).filter(|&i| i < self.hi - self.lo).map(|i| self.lo + i)
     }
 
     /// Where state `j` is among the multiples (counted from `lo`), if it is one.
@@ -1225,13 +1224,13 @@ impl<'a> Dp<'a> {
                 c.table.append(&mut between);
                 span.end = c.table.len() as u32;
                 // the first of a run whose transitions repeat: counted in multiples from here on
+                // (all of them end at multiples, since `touched` is covered)
                 if let (true, true, Some(a), Some(m)) = (repeats, all_kept, kept, &multiples) {
                     let own = &mut c.table[start..];
-                    if own.iter().all(|t| m.index(t.j as usize).is_some()) {
-                        own.iter_mut().for_each(|t| t.j = t.j.wrapping_sub(m.shift()));
-                        span.shift = m.shift();
-                        a.repeat = Some(span);
-                    }
+                    debug_assert!(own.iter().all(|t| m.index(t.j as usize).is_some()), "a repeated transition ends off the multiples");
+                    own.iter_mut().for_each(|t| t.j = t.j.wrapping_sub(m.shift()));
+                    span.shift = m.shift();
+                    a.repeat = Some(span);
                 }
                 c.spans.push(span);
             }
@@ -2193,7 +2192,89 @@ fn splice_to_time(m: Mix) -> Option<Vec<Path>> {
 
 #[cfg(test)]
 mod tests {
-    use super::{lower_hull, Alike, Kept, Multiples, ALIKE_COSTS, NO_CELL};
+    use super::{lower_hull, reach, step_time, Alike, Dp, Kept, Multiples, StepCost, ALIKE_COSTS, NO_CELL};
+    use crate::planner::line::{Line, SectionGrid};
+    use crate::planner::section::Driver;
+    use crate::spec::track::{TrackRow, TrackSpec};
+    use crate::vehicle::Vehicle;
+
+    #[test]
+    fn the_transitions_alike_steps_share_are_those_each_state_has_priced_afresh() {
+        let spec = r#"{"mass_t": 400, "rotating_mass_factor": 0.06, "length_m": 150, "traction_mass_t": 400,
+            "wheel_diameter_m": 0.92, "max_speed_kmh": 160,
+            "resistance": {"form": "davis", "c0_kn": 4.0, "c1_kn_per_kmh": 0.04, "c2_kn_per_kmh2": 0.0008},
+            "traction_effort": {"form": "table", "speed_kmh": [0, 160], "force_kn": [300, 120]},
+            "brake_effort": {"form": "parametric", "max_force_kn": 250, "max_power_kw": 6000},
+            "adhesion": {"traction_mu": 1.0, "braking_mu": 1.0},
+            "comfort": {"max_acceleration_mps2": 1.0, "max_deceleration_mps2": 0.6}}"#;
+        let veh = Vehicle::from_spec(&serde_json::from_str(spec).expect("vehicle"));
+        // a section from an odd position (its equal steps differ in the last bits), a climb, a
+        // descent and a lower limit
+        let row = |stop: Option<&str>, km: f64, limit: f64, height: f64| TrackRow {
+            stop: stop.map(str::to_string),
+            distance_km: km,
+            speed_limit_kmh: limit,
+            height_m: Some(height),
+            travel_time_s: None,
+            stopping_time_min: None,
+            arrival_s: None,
+            departure_s: None,
+            curve_radius_m: None,
+            tunnel: false,
+            neutral_section: false,
+            electrified: None,
+            receptivity_kw: None,
+        };
+        let rows = vec![row(Some("A"), 1.2345, 140.0, 0.0), row(None, 2.9, 140.0, 20.0), row(None, 4.1, 100.0, 5.0), row(Some("B"), 5.6789, 100.0, 5.0)];
+        let line = Line::new(&TrackSpec { name: "alike".into(), source: String::new(), rows });
+        let grid = SectionGrid::new(&line, &veh, 1234.5, 5678.9, 5.0);
+        let driver = Driver { veh: &veh, a_max: 1.0, b: 0.6, remotor_fraction: 0.9, p_max_unelectrified: f64::INFINITY };
+        let u = driver.all_out(&grid).1.v;
+        // a band of +-1 m/s around 25 m/s under the all-out speeds, the ends at rest
+        let n = u.len();
+        let lo: Vec<f64> = (0..n).map(|k| if k == 0 || k + 1 == n { 0.0 } else { (24.0f64).min(u[k]) }).collect();
+        let hi: Vec<f64> = (0..n).map(|k| if k == 0 || k + 1 == n { 0.0 } else { (26.0f64).min(u[k]) }).collect();
+        let dp = Dp::new(&driver, &grid, &u, StepCost::Wheel, &lo, &hi, 0.05);
+        let (mut shared, mut states) = (0, 0);
+        for c in &dp.chunks {
+            for k in c.k0..c.k1 {
+                let ds = grid.s[k + 1] - grid.s[k];
+                for s in dp.first[k]..dp.first[k + 1] {
+                    let span = c.spans[s - c.s0];
+                    states += 1;
+                    shared += (span.shift != 0 && c.spans.iter().filter(|x| x.first == span.first).count() > 1) as usize;
+                    // what the table holds for state s: (end state, weight, energy, time)
+                    let held: Vec<(u32, f32, f32, f32)> =
+                        c.table[span.first as usize..span.end as usize].iter().map(|t| (t.j.wrapping_add(span.shift), t.w, t.e, t.dt)).collect();
+                    // the same priced afresh on this step, with its own length
+                    let v0 = dp.speed[s];
+                    let r = reach(&driver, &grid, &u, k, v0);
+                    let within = r.accelerations(v0, ds);
+                    let (mut on, mut between) = (Vec::new(), Vec::new());
+                    dp.transitions(k, v0, r, dp.ed(k, v0, &r), |v1, at| {
+                        let Some((j, w)) = at.map(|j| (j, 0.0)).or_else(|| dp.locate(k + 1, v1)) else { return };
+                        let dt = step_time(ds, v0, v1);
+                        let (e, _) = dp.cost.relaxed_energy(&veh, &grid, k, v0, v1, ds, dt, within);
+                        let t = (j as u32, w as f32, e as f32, dt as f32);
+                        if t.1 > 0.0 {
+                            between.push(t)
+                        } else {
+                            on.push(t)
+                        }
+                    });
+                    on.append(&mut between);
+                    assert_eq!(held.len(), on.len(), "point {k}, state {s} at {v0} m/s");
+                    for (h, f) in held.iter().zip(&on) {
+                        assert_eq!((h.0, h.1), (f.0, f.1), "point {k}, state {s} at {v0} m/s");
+                        let close = |a: f32, b: f32| (a - b).abs() <= 1e-6 * b.abs().max(1.0);
+                        assert!(close(h.2, f.2) && close(h.3, f.3), "point {k}, state {s}: {h:?} against {f:?}");
+                    }
+                }
+            }
+        }
+        // most states share their transitions with a state of another point
+        assert!(shared > states / 2, "{shared} of {states} states share their transitions");
+    }
 
     #[test]
     fn a_kept_cost_is_found_by_its_end_speed() {
