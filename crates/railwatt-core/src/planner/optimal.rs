@@ -1387,6 +1387,16 @@ impl<S> Fit<S> {
         (l.1 / e.1).ln().abs() <= JUMP_PRICE
     }
 
+    /// How the time error falls with `ln lambda` between the two sides, s: where they are known,
+    /// in order, and farther apart than a jump ([`JUMP_PRICE`]), whose slope says nothing of the
+    /// prices around it.
+    fn slope(&self) -> Option<f64> {
+        let (l, e) = (self.late.as_ref()?, self.early.as_ref()?);
+        let dx = e.1.ln() - l.1.ln();
+        let s = (e.0 - l.0) / dx;
+        (dx > 10.0 * JUMP_PRICE && s < 0.0 && s.is_finite()).then_some(s)
+    }
+
     /// The evaluation closest to the target: (time error, `lambda`, result).
     fn closest(self) -> Option<(f64, f64, S)> {
         match (self.late, self.early) {
@@ -1397,10 +1407,12 @@ impl<S> Fit<S> {
 }
 
 /// Fits `lambda` so that `time(lambda)` (falling as `lambda` grows) meets `target` within `tol`:
-/// bracketing from `start` by factors of `grow`, then regula falsi ([`crate::numeric::illinois`])
-/// in `ln lambda`. Each time the closest evaluations on either side come within `span` seconds
-/// of each other, `mix` is asked for their mix at the target (and whether it is tight); the search
-/// ends with a tight one, and at a jump of the time (1e-4 of `ln lambda`).
+/// bracketing from `start` by factors of `grow`, or first by what a known `slope` of the time in
+/// `ln lambda` ([`Fit::slope`]) says is a little past the target ([`SLOPE_OVERSHOOT`]), doubling
+/// up to `grow`, then regula falsi ([`crate::numeric::illinois`]) in `ln lambda`. Each time the
+/// closest evaluations on either side come within `span` seconds of each other, `mix` is asked for
+/// their mix at the target (and whether it is tight); the search ends with a tight one, and at a
+/// jump of the time (1e-4 of `ln lambda`).
 #[allow(clippy::too_many_arguments)] // a search's target, tolerances, start and two callbacks
 fn fit_lambda<S>(
     target: f64,
@@ -1408,6 +1420,7 @@ fn fit_lambda<S>(
     span: f64,
     start: f64,
     grow: f64,
+    slope: Option<f64>,
     max_iter: usize,
     mut eval: impl FnMut(f64) -> Result<(f64, S)>,
     mut mix: impl FnMut(&Fit<S>) -> Option<(bool, S)>,
@@ -1437,8 +1450,16 @@ fn fit_lambda<S>(
         if g0 == 0.0 {
             break 'search;
         }
-        // bracket from x0 by steps of ln(grow) until the time error changes sign (xa on x0's side)
-        let step = grow.ln() * g0.signum();
+        // bracket from x0 by steps of ln(grow) until the time error changes sign (xa on x0's side);
+        // with a slope, from a step just past the target, doubled up to ln(grow)
+        let most = grow.ln();
+        let mut step = most * g0.signum();
+        if let Some(s) = slope {
+            step = (-g0 / s * SLOPE_OVERSHOOT).clamp(-most, most);
+            if step.abs() < most / SLOPE_LEAST {
+                step = most / SLOPE_LEAST * g0.signum();
+            }
+        }
         let (mut xa, mut ga) = (x0, g0);
         let (xb, gb);
         // steps in a row that left the time as it was: the same drive at every price from there
@@ -1469,6 +1490,7 @@ fn fit_lambda<S>(
             }
             if (g > 0.0) == (g0 > 0.0) {
                 (xa, ga) = (x, g);
+                step = (2.0 * step).clamp(-most, most);
             } else {
                 (xb, gb) = (x, g);
                 break;
@@ -1639,7 +1661,10 @@ fn plan_group(driver: &Driver, line: &Line, cases: &[Case], total: f64, cost: St
     // neutral section climbed on its long steps) the fine level searches the full range
     let cos: Vec<Coarse> = cases.par_iter().map(|c| Coarse::new(driver, line, c, res)).collect();
     let mut cdps: Vec<Dp> = cos.par_iter().map(|co| co.dp(driver, cost, res)).collect();
-    let coarse = fit_all(&mut cdps, cases, total, tol.max(1.0), false, start, 4.0, 12).map(Fit::closest);
+    let coarse = fit_all(&mut cdps, cases, total, tol.max(1.0), false, start, 4.0, None, 12);
+    // how the time falls with the price: the coarse level's, then each round's
+    let mut slope = coarse.as_ref().ok().and_then(Fit::slope);
+    let coarse = coarse.map(Fit::closest);
     // whether the coarse level kept its time: only then does its price say where the fine one
     // should be
     let coarse_kept = coarse.as_ref().is_ok_and(|c| c.as_ref().is_some_and(|c| c.0.abs() <= tol.max(1.0)));
@@ -1658,9 +1683,10 @@ fn plan_group(driver: &Driver, line: &Line, cases: &[Case], total: f64, cost: St
             cases.par_iter().zip(bands.par_iter()).map(|(c, (lo, hi))| Dp::new(driver, c.grid, &c.all_out.v, cost, lo, hi, res.speed_step_mps)).collect();
         // later rounds start from a time price that is nearly right
         let grow = if round == 0 { 1.25 } else { 1.05 };
-        match fit_all(&mut fdps, cases, total, tol, true, lambda, grow, 20) {
+        match fit_all(&mut fdps, cases, total, tol, true, lambda, grow, slope, 20) {
             Ok(mut fit) => {
                 round += 1;
+                slope = fit.slope().or(slope);
                 let mixed = fit.mixed.take();
                 // without drives on both sides the price says nothing of the section
                 let fitted = fit.bracket().is_some();
@@ -1862,8 +1888,18 @@ fn slow_down(driver: &Driver, c: &Case, cost: StepCost, res: &Resolution, target
 
 /// Fits one `lambda` for all sections to their total time; `mix`: drives on either side of the
 /// target mixed to it ([`mix_to_time`]) once they are `MIX_SPAN_S` apart, else none.
-#[allow(clippy::too_many_arguments)] // the sections, their time, the search's tolerances and start
-fn fit_all<'a>(dps: &mut [Dp<'a>], cases: &[Case], total: f64, tol: f64, mix: bool, start: f64, grow: f64, max_iter: usize) -> Result<Fit<Vec<Solution>>> {
+#[allow(clippy::too_many_arguments)] // the sections, their time, the search's tolerances, start and slope
+fn fit_all<'a>(
+    dps: &mut [Dp<'a>],
+    cases: &[Case],
+    total: f64,
+    tol: f64,
+    mix: bool,
+    start: f64,
+    grow: f64,
+    slope: Option<f64>,
+    max_iter: usize,
+) -> Result<Fit<Vec<Solution>>> {
     use rayon::prelude::*;
     let (driver, cost) = (dps[0].driver, dps[0].cost);
     let span = if mix { MIX_SPAN_S } else { -1.0 };
@@ -1873,6 +1909,7 @@ fn fit_all<'a>(dps: &mut [Dp<'a>], cases: &[Case], total: f64, tol: f64, mix: bo
         span,
         start,
         grow,
+        slope,
         max_iter,
         |lam| {
             let sols: Vec<Solution> = dps.par_iter_mut().map(|dp| dp.solve(lam)).collect::<Result<_>>()?;
@@ -1882,6 +1919,15 @@ fn fit_all<'a>(dps: &mut [Dp<'a>], cases: &[Case], total: f64, tol: f64, mix: bo
         |fit| mix_to_time(driver, cases, cost, fit, total, tol),
     )
 }
+
+/// How far past the target the first step of a fit goes where the slope of the time is known
+/// ([`fit_lambda`]): the slope between the previous fit's sides is a chord, and a bracket whose
+/// far end lies a little past the target leaves regula falsi little to do.
+const SLOPE_OVERSHOOT: f64 = 1.25;
+/// The least first step of a fit with a known slope, as a fraction of its largest (`ln grow`):
+/// a slope that is too steep (a jump of the time just outside the chord) doubles its way up to
+/// the largest in a few evaluations.
+const SLOPE_LEAST: f64 = 8.0;
 
 /// How near the two sides' time prices (the difference of their logarithms) locate a jump of the
 /// time closely enough to mix its drives and end the search: bisecting further found the same two
