@@ -28,25 +28,25 @@
 //!
 //! The exact running time: the time falls with `lambda` in small jumps (the drives of a discrete
 //! grid), and at some sections in large ones (two near-equivalent drives, such as taking a climb at
-//! speed or not). Once the fit holds drives on either side of the target no more than two seconds
-//! apart, or at the jump (their prices within 0.1 % of each other, or the search done), it mixes
-//! them to the target time within the tolerance, in two ways, the better kept: squared speeds
-//! interpolated point by point (so the accelerations interpolate too), kept within what each step
-//! can reach; or spliced, the stretches between the points where the two drives' speeds cross taken
-//! from one or the other, cheapest seconds first (two drives that differ in structure mix badly
-//! point by point). In either, a step where the two drives accelerate differently may switch
-//! inside, between its grid points, from one's acceleration to the other's, where that is cheaper
-//! (coasting, then braking as the other drive does, regenerates more through the chain than braking
-//! gently all the step). A mix counts when its energy is within 0.1 % of the least any drive of
-//! that time can need by the two drives' time prices (a drive optimal at price `lambda` with time
-//! `t` and energy `E` shows that none of time `T` needs less than `E + lambda (t - T)`); within
-//! 0.01 %, or at the jump, it ends the search, else it is taken only where no drive of the search
-//! keeps the time. A drive that comes early at every price (free braking on steep descents) is
-//! recognised by its time, unchanged over three steps of the price, solved once more at the least
-//! price (where it is the least energy of all, the bound of every slower drive; where it is late
-//! there after all, the search goes on between), and held under a speed cap instead, braking alone
-//! where it had no traction; failing that, a speed-capped DP, searched in a band around the early
-//! drive under the cap (re-centred where it binds, the full range last).
+//! speed or not). Each time the fit holds new drives on either side of the target, however far
+//! apart, it mixes them to the target time within the tolerance, in two ways, the better kept:
+//! squared speeds interpolated point by point (so the accelerations interpolate too), kept within
+//! what each step can reach; or spliced, the stretches between the points where the two drives'
+//! speeds cross taken from one or the other, cheapest seconds first (two drives that differ in
+//! structure mix badly point by point). In either, a step where the two drives accelerate
+//! differently may switch inside, between its grid points, from one's acceleration to the other's,
+//! where that is cheaper (coasting, then braking as the other drive does, regenerates more through
+//! the chain than braking gently all the step). A mix counts when its energy is within 0.1 % of the
+//! least any drive of that time can need by the two drives' time prices (a drive optimal at price
+//! `lambda` with time `t` and energy `E` shows that none of time `T` needs less than
+//! `E + lambda (t - T)`); within 0.005 %, or at the jump (the two prices within 0.1 % of each
+//! other), it ends the search, else it is taken only where no drive of the search keeps the time.
+//! A drive that comes early at every price (free braking on steep descents) is recognised by its
+//! time, unchanged over three steps of the price, solved once more at the least price (where it is
+//! the least energy of all, the bound of every slower drive; where it is late there after all, the
+//! search goes on between), and held under a speed cap instead, braking alone where it had no
+//! traction; failing that, a speed-capped DP, searched in a band around the early drive under the
+//! cap (re-centred where it binds, the full range last).
 //!
 //! Where a drive changes inside a step between two of the train's own drives (full traction to
 //! coasting, coasting to full braking), the step is driven as those two in turn, the switching
@@ -1410,14 +1410,13 @@ impl<S> Fit<S> {
 /// bracketing from `start` by factors of `grow`, or first by what a known `slope` of the time in
 /// `ln lambda` ([`Fit::slope`]) says is a little past the target ([`SLOPE_OVERSHOOT`]), doubling
 /// up to `grow`, then regula falsi ([`crate::numeric::illinois`]) in `ln lambda`. Each time the
-/// closest evaluations on either side come within `span` seconds of each other, `mix` is asked for
-/// their mix at the target (and whether it is tight); the search ends with a tight one, and at a
-/// jump of the time (1e-4 of `ln lambda`).
-#[allow(clippy::too_many_arguments)] // a search's target, tolerances, start and two callbacks
+/// closest evaluation on either side changes, once both sides are known, `mix` is asked for their
+/// mix at the target (and whether it is tight); the search ends with a tight one, and at a jump of
+/// the time ([`JUMP_PRICE`]) with any.
+#[allow(clippy::too_many_arguments)] // a search's target, tolerance, start, slope and two callbacks
 fn fit_lambda<S>(
     target: f64,
     tol: f64,
-    span: f64,
     start: f64,
     grow: f64,
     slope: Option<f64>,
@@ -1433,9 +1432,9 @@ fn fit_lambda<S>(
         let (t, s) = eval(x.exp())?;
         let g = t - target;
         let kept = fit.keep(g, x.exp(), tol, s);
-        // sides close in time, or at a jump of the time (however far apart), are mixed
-        let at_jump = span >= 0.0 && fit.at_jump();
-        if kept && g.abs() > tol && fit.bracket().is_some_and(|(l, e)| l - e <= span || at_jump) {
+        // new sides are mixed, however far apart: the mix's bound says whether it is as good
+        let at_jump = fit.at_jump();
+        if kept && g.abs() > tol && fit.bracket().is_some() {
             if let Some(m) = mix(fit) {
                 fit.mixed = Some(m);
             }
@@ -1497,12 +1496,6 @@ fn fit_lambda<S>(
             }
         }
         crate::numeric::illinois(xa, ga, xb, gb, 0.0, 1e-4, max_iter, |x| try_x(x, &mut fit))?;
-        // a jump of the time: the two sides' drives, however far apart, are all there is to mix
-        if !fit.mixed.as_ref().is_some_and(|m| m.0) && span >= 0.0 && fit.bracket().is_some_and(|(l, e)| l.min(-e) > tol) {
-            if let Some(m) = mix(&fit) {
-                fit.mixed = Some(m);
-            }
-        }
     }
     Ok(fit)
 }
@@ -1887,7 +1880,7 @@ fn slow_down(driver: &Driver, c: &Case, cost: StepCost, res: &Resolution, target
 }
 
 /// Fits one `lambda` for all sections to their total time; `mix`: drives on either side of the
-/// target mixed to it ([`mix_to_time`]) once they are `MIX_SPAN_S` apart, else none.
+/// target mixed to it ([`mix_to_time`]), else none.
 #[allow(clippy::too_many_arguments)] // the sections, their time, the search's tolerances, start and slope
 fn fit_all<'a>(
     dps: &mut [Dp<'a>],
@@ -1902,11 +1895,9 @@ fn fit_all<'a>(
 ) -> Result<Fit<Vec<Solution>>> {
     use rayon::prelude::*;
     let (driver, cost) = (dps[0].driver, dps[0].cost);
-    let span = if mix { MIX_SPAN_S } else { -1.0 };
     fit_lambda(
         total,
         tol,
-        span,
         start,
         grow,
         slope,
@@ -1916,7 +1907,7 @@ fn fit_all<'a>(
             let t = sols.iter().map(|s| s.run.time_s).sum();
             Ok((t, sols))
         },
-        |fit| mix_to_time(driver, cases, cost, fit, total, tol),
+        |fit| if mix { mix_to_time(driver, cases, cost, fit, total, tol) } else { None },
     )
 }
 
@@ -1940,8 +1931,6 @@ const JUMP_PRICE: f64 = 1e-3;
 /// varies a little from price to price as its switches inside steps move (the pathological climb's
 /// early drive by 0.06 s in 4.7 s), and the jump is located only if such drives are kept.
 const KEEP_SLACK: f64 = 0.05;
-/// Drives on either side of the target are mixed once they are this close in time, s.
-const MIX_SPAN_S: f64 = 2.0;
 /// A mix is taken when its energy is within this fraction of the least any drive can need at the
 /// target time (as the two sides' time prices bound it): 0.1 %, the accuracy asked of the planner
 /// against an independent optimum. Wheel-objective mixes seen while building it came within
@@ -1950,7 +1939,10 @@ const MIX_SPAN_S: f64 = 2.0;
 const MIX_SLACK: f64 = 1e-3;
 /// A mix within this fraction of the bound ends the search at once; a looser one (up to
 /// [`MIX_SLACK`]) is kept while the search goes on for a drive that keeps the time by itself.
-const MIX_TIGHT: f64 = 1e-4;
+/// Since sides however far apart are mixed, it is half the 0.01 % that a grid and its halving
+/// agree within on a short accelerate-and-coast section: at 0.01 %, a mix of the halving's first
+/// two sides ended its search 0.016 % above the grid's drive (now 0.005 %).
+const MIX_TIGHT: f64 = 5e-5;
 
 /// Whether energy `e` is within `slack` of the optimum whose lower bound is `bound`, J: within that
 /// fraction of the energy `scale` of the drives that gave the bound, and a joule more (the rounding
