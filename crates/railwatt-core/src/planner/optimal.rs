@@ -1452,13 +1452,8 @@ fn fit_lambda<S>(
         // bracket from x0 by steps of ln(grow) until the time error changes sign (xa on x0's side);
         // with a slope, from a step just past the target, doubled up to ln(grow)
         let most = grow.ln();
-        let mut step = most * g0.signum();
-        if let Some(s) = slope {
-            step = (-g0 / s * SLOPE_OVERSHOOT).clamp(-most, most);
-            if step.abs() < most / SLOPE_LEAST {
-                step = most / SLOPE_LEAST * g0.signum();
-            }
-        }
+        let first = slope.map_or(most, |s| (g0 / s * SLOPE_OVERSHOOT).abs().clamp(most / SLOPE_LEAST, most));
+        let mut step = first * g0.signum();
         let (mut xa, mut ga) = (x0, g0);
         let (xb, gb);
         // steps in a row that left the time as it was: the same drive at every price from there
@@ -2230,7 +2225,7 @@ fn splice_to_time(m: Mix) -> Option<Vec<Path>> {
 
 #[cfg(test)]
 mod tests {
-    use super::{lower_hull, reach, step_time, Alike, Dp, Kept, Multiples, StepCost, ALIKE_COSTS, NO_CELL};
+    use super::{fit_lambda, lower_hull, reach, step_time, Alike, Dp, Fit, Kept, Multiples, StepCost, ALIKE_COSTS, NO_CELL};
     use crate::planner::line::{Line, SectionGrid};
     use crate::planner::section::Driver;
     use crate::spec::track::{TrackRow, TrackSpec};
@@ -2253,15 +2248,7 @@ mod tests {
             distance_km: km,
             speed_limit_kmh: limit,
             height_m: Some(height),
-            travel_time_s: None,
-            stopping_time_min: None,
-            arrival_s: None,
-            departure_s: None,
-            curve_radius_m: None,
-            tunnel: false,
-            neutral_section: false,
-            electrified: None,
-            receptivity_kw: None,
+            ..Default::default()
         };
         let rows = vec![row(Some("A"), 1.2345, 140.0, 0.0), row(None, 2.9, 140.0, 20.0), row(None, 4.1, 100.0, 5.0), row(Some("B"), 5.6789, 100.0, 5.0)];
         let line = Line::new(&TrackSpec { name: "alike".into(), source: String::new(), rows });
@@ -2312,6 +2299,85 @@ mod tests {
         }
         // most states share their transitions with a state of another point
         assert!(shared > states / 2, "{shared} of {states} states share their transitions");
+    }
+
+    /// A search of a time that falls linearly in `ln lambda` (100 s at a price of 1, 200 s less
+    /// per unit of `ln lambda`) for 90 s within 0.01 s, without mixes: the `ln lambda` it
+    /// evaluated, and its fit.
+    fn linear_search(slope: Option<f64>) -> (Vec<f64>, Fit<f64>) {
+        let mut xs = Vec::new();
+        let fit = fit_lambda(
+            90.0,
+            0.01,
+            1.0,
+            1.25,
+            slope,
+            20,
+            |l| {
+                xs.push(l.ln());
+                Ok((100.0 - 200.0 * l.ln(), l))
+            },
+            |_| None,
+        )
+        .expect("the search");
+        (xs, fit)
+    }
+
+    #[test]
+    fn a_known_slope_steps_a_quarter_past_the_target() {
+        let near = |xs: &[f64], want: &[f64]| xs.len() == want.len() && xs.iter().zip(want).all(|(x, w)| (x - w).abs() <= 1e-9);
+        // without a slope, the old step: ln 1.25
+        let (xs, _) = linear_search(None);
+        assert!(near(&xs, &[0.0, 1.25f64.ln(), 0.05]), "{xs:?}");
+        // with the slope, 10 s late by 200 s per unit: a quarter past the target, then the hit
+        let (xs, fit) = linear_search(Some(-200.0));
+        assert!(near(&xs, &[0.0, 0.0625, 0.05]), "{xs:?}");
+        let (err, _, _) = fit.closest().expect("a drive");
+        assert!(err.abs() <= 0.01, "{err} s");
+        // a slope far too steep (a jump's) starts at an eighth of the old step and doubles
+        let eighth = 1.25f64.ln() / 8.0;
+        let (xs, _) = linear_search(Some(-1e6));
+        assert!(near(&xs, &[0.0, eighth, 3.0 * eighth, 0.05]), "{xs:?}");
+        // one far too shallow is held to the old step
+        let (xs, _) = linear_search(Some(-1.0));
+        assert!(near(&xs, &[0.0, 1.25f64.ln(), 0.05]), "{xs:?}");
+    }
+
+    #[test]
+    fn a_chord_across_a_jump_gives_no_slope() {
+        let fit = |dx: f64| Fit { late: Some((5.0, 1.0, ())), early: Some((-5.0, dx.exp(), ())), mixed: None }.slope();
+        assert_eq!(fit(0.5), Some(-20.0));
+        assert_eq!(fit(super::JUMP_PRICE), None);
+        // sides out of order (late at the higher price) say nothing either
+        assert_eq!(fit(-0.5), None);
+    }
+
+    #[test]
+    fn sides_far_apart_are_mixed_at_once() {
+        // the time jumps by 20 s at a price of e: the first bracket (after one step, by a factor
+        // of 4) is 10 s late and 10 s early, and a tight mix of it ends the search there, not
+        // once regula falsi has narrowed the jump
+        let (mut offered, mut evals) = (Vec::new(), 0);
+        let fit = fit_lambda(
+            90.0,
+            0.01,
+            1.0,
+            4.0,
+            None,
+            20,
+            |l| {
+                evals += 1;
+                Ok((if l < 1f64.exp() { 100.0 } else { 80.0 }, l))
+            },
+            |f: &Fit<f64>| {
+                offered.push(f.bracket()?);
+                Some((true, 0.0))
+            },
+        )
+        .expect("the search");
+        assert_eq!(offered, vec![(10.0, -10.0)]);
+        assert!(fit.mixed.is_some());
+        assert_eq!(evals, 2);
     }
 
     #[test]
