@@ -1295,15 +1295,17 @@ impl<'a> Dp<'a> {
                 pieces.clear();
                 pieces.extend((f1..f2 - 1).map(|j| self.piece(k + 1, j)));
                 for s in self.first[k]..self.first[k + 1] {
-                    let mut best = f64::INFINITY;
+                    // the two kinds of transitions on chains of their own, which the processor
+                    // runs side by side
+                    let (mut on, mut off) = (f64::INFINITY, f64::INFINITY);
                     let Span { first, between, end, shift } = c.spans[s - c.s0];
                     for t in &c.table[first as usize..between as usize] {
-                        best = best.min(t.e as f64 + lambda * t.dt as f64 + self.j[t.j.wrapping_add(shift) as usize]);
+                        on = least(on, t.e as f64 + lambda * t.dt as f64 + self.j[t.j.wrapping_add(shift) as usize]);
                     }
                     for t in &c.table[between as usize..end as usize] {
-                        best = best.min(t.e as f64 + lambda * t.dt as f64 + pieces[t.j.wrapping_add(shift) as usize - f1].at(t.w as f64));
+                        off = least(off, t.e as f64 + lambda * t.dt as f64 + pieces[t.j.wrapping_add(shift) as usize - f1].at(t.w as f64));
                     }
-                    self.j[s] = best;
+                    self.j[s] = least(on, off);
                 }
             }
         }
@@ -1345,6 +1347,18 @@ impl<'a> Dp<'a> {
     fn solve(&mut self, lambda: f64) -> Result<Solution> {
         self.backward(lambda);
         self.forward(lambda)
+    }
+}
+
+/// The lesser of `a` and `b`, `a` where `b` is NaN (as `a.min(b)` where `a` is not NaN), by one
+/// comparison: the backward pass's minima are chains of these, and `f64::min`'s handling of a NaN
+/// on either side lengthens each link (the pass took a third longer with it).
+#[inline]
+fn least(a: f64, b: f64) -> f64 {
+    if b < a {
+        b
+    } else {
+        a
     }
 }
 
