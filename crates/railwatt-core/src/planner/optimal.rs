@@ -1426,14 +1426,17 @@ impl<S> Fit<S> {
 /// up to `grow`, then regula falsi ([`crate::numeric::illinois`]) in `ln lambda`. Each time the
 /// closest evaluation on either side changes, once both sides are known, `mix` is asked for their
 /// mix at the target (and whether it is tight); the search ends with a tight one, and at a jump of
-/// the time ([`JUMP_PRICE`]) with any.
-#[allow(clippy::too_many_arguments)] // a search's target, tolerance, start, slope and two callbacks
+/// the time ([`JUMP_PRICE`]) with any. With the least time any drive takes (`floor`, the all-out
+/// run's), regula falsi seeks the root of `ln((t - floor) / (target - floor))` instead of the time
+/// error, of the same sign ([`toward_floor`]).
+#[allow(clippy::too_many_arguments)] // a search's target, tolerance, start, slope, floor and two callbacks
 fn fit_lambda<S>(
     target: f64,
     tol: f64,
     start: f64,
     grow: f64,
     slope: Option<f64>,
+    floor: Option<f64>,
     max_iter: usize,
     mut eval: impl FnMut(f64) -> Result<(f64, S)>,
     mut mix: impl FnMut(&Fit<S>) -> Option<(bool, S)>,
@@ -1441,7 +1444,8 @@ fn fit_lambda<S>(
     let (lambda_min, lambda_max) = (1e-3, 1e13);
     let (x_min, x_max) = (f64::ln(lambda_min), f64::ln(lambda_max));
     let mut fit = Fit { late: None, early: None, mixed: None };
-    // the time error at `x`, or 0 (a hit) once the search may end
+    let floor = floor.filter(|&f| target - f > tol);
+    // the time error at `x` as regula falsi sees it, or 0 (a hit) once the search may end
     let mut try_x = |x: f64, fit: &mut Fit<S>| -> Result<f64> {
         let (t, s) = eval(x.exp())?;
         let g = t - target;
@@ -1455,7 +1459,7 @@ fn fit_lambda<S>(
         }
         // a tight mix ends the search, and so does any mix at a jump
         let mixed = fit.mixed.as_ref().is_some_and(|m| m.0 || at_jump);
-        Ok(if g.abs() <= tol || mixed { 0.0 } else { g })
+        Ok(if g.abs() <= tol || mixed { 0.0 } else { floor.map_or(g, |f| toward_floor(t, target, f)) })
     };
     let x0 = start.clamp(lambda_min, lambda_max).ln();
     let g0 = try_x(x0, &mut fit)?;
@@ -1466,6 +1470,8 @@ fn fit_lambda<S>(
         // bracket from x0 by steps of ln(grow) until the time error changes sign (xa on x0's side);
         // with a slope, from a step just past the target, doubled up to ln(grow)
         let most = grow.ln();
+        // (a slope is of the time error itself: not given with a floor)
+        debug_assert!(slope.is_none() || floor.is_none(), "a slope of the time error with a floor");
         let first = slope.map_or(most, |s| (g0 / s * SLOPE_OVERSHOOT).abs().clamp(most / SLOPE_LEAST, most));
         let mut step = first * g0.signum();
         let (mut xa, mut ga) = (x0, g0);
@@ -1507,6 +1513,18 @@ fn fit_lambda<S>(
         crate::numeric::illinois(xa, ga, xb, gb, 0.0, 1e-4, max_iter, |x| try_x(x, &mut fit))?;
     }
     Ok(fit)
+}
+
+/// How far a drive of time `t` is from `target` in the logarithm of its time above the least,
+/// `floor`: `ln((t - floor) / (target - floor))`, of the sign of `t - target`. At high time
+/// prices the time falls toward the all-out run's about as a power of the price, so that this is
+/// nearly linear in `ln lambda` where the time error itself is steep at one end and flat at the
+/// other, and regula falsi on it needs fewer evaluations (the coarse level's fits, from a start
+/// that may be far off: a tenth less of their work over the first 60 sections of the benchmark
+/// family). A time at the floor, or a hair below it, counts as that hair above.
+fn toward_floor(t: f64, target: f64, floor: f64) -> f64 {
+    let least = 1e-9 * (target - floor);
+    ((t - floor).max(least) / (target - floor)).ln()
 }
 
 /// Fine-level speed resolution, coarse-level grid step and resolution, band half-width.
@@ -1619,6 +1637,14 @@ const BAND_ROUNDS: usize = 4;
 /// touching the band's edge at a few points among near-equivalent ones.
 const ROUND_GAIN: f64 = 1e-5;
 
+/// How near its time (a fraction of it, and at least a second) the coarse level's drive must come
+/// to place the fine level's band: the fine level's time at the coarse level's price is off by
+/// about as much (the two grids' drives differ: 1-5 s, up to 10 s on long sections), and the
+/// coarse level's time is not smooth in the price (it moves by 1-3 s as the price moves by 1 %),
+/// so a closer fit spent evaluations for nothing (at 1 s alone: a third more of the coarse
+/// level's work over the first 60 sections of the benchmark family, the fine level's the same).
+const COARSE_TOL: f64 = 5e-3;
+
 /// Where the time price search starts: about 3 W per kg, typical of regional trains.
 fn lambda_start(driver: &Driver) -> f64 {
     3.0 * driver.veh.mass.max(1.0)
@@ -1659,17 +1685,21 @@ fn plan_group(driver: &Driver, line: &Line, cases: &[Case], total: f64, cost: St
         return Ok(Vec::new());
     }
     let start = lambda_start(driver);
-    // the coarse level places the band (a second is close enough); where it finds no way (a
-    // neutral section climbed on its long steps) the fine level searches the full range
+    // the coarse level places the band (within `COARSE_TOL` of the time); where it finds no way
+    // (a neutral section climbed on its long steps) the fine level searches the full range
     let cos: Vec<Coarse> = cases.par_iter().map(|c| Coarse::new(driver, line, c, res)).collect();
     let mut cdps: Vec<Dp> = cos.par_iter().map(|co| co.dp(driver, cost, res)).collect();
-    let coarse = fit_all(&mut cdps, cases, total, tol.max(1.0), false, start, 4.0, None, 12);
+    // the least time of the coarse drives: the all-out run's on the coarse grid (the DP's drives
+    // keep under its speeds at every point, and a step's time falls with both its speeds)
+    let floor = cos.iter().map(|co| running_time(&co.grid, &co.u, &[])).sum();
+    let coarse_tol = tol.max(1.0).max(COARSE_TOL * total);
+    let coarse = fit_all(&mut cdps, cases, total, coarse_tol, false, start, 4.0, None, Some(floor), 12);
     // how the time falls with the price: the coarse level's, then each round's
     let mut slope = coarse.as_ref().ok().and_then(Fit::slope);
     let coarse = coarse.map(Fit::closest);
     // whether the coarse level kept its time: only then does its price say where the fine one
     // should be
-    let coarse_kept = coarse.as_ref().is_ok_and(|c| c.as_ref().is_some_and(|c| c.0.abs() <= tol.max(1.0)));
+    let coarse_kept = coarse.as_ref().is_ok_and(|c| c.as_ref().is_some_and(|c| c.0.abs() <= coarse_tol));
     let (mut centers, mut lambda, mut w): (Vec<Vec<f64>>, f64, f64) = match coarse {
         Ok(Some((_, lam, cs))) => (cases.iter().zip(&cos).zip(&cs).map(|((c, co), s)| co.on_fine_grid(c, &s.run.v)).collect(), lam, res.band_mps),
         _ => (cases.iter().map(|c| c.all_out.v.clone()).collect(), start, f64::INFINITY),
@@ -1685,7 +1715,7 @@ fn plan_group(driver: &Driver, line: &Line, cases: &[Case], total: f64, cost: St
             cases.par_iter().zip(bands.par_iter()).map(|(c, (lo, hi))| Dp::new(driver, c.grid, &c.all_out.v, cost, lo, hi, res.speed_step_mps)).collect();
         // later rounds start from a time price that is nearly right
         let grow = if round == 0 { 1.25 } else { 1.05 };
-        match fit_all(&mut fdps, cases, total, tol, true, lambda, grow, slope, 20) {
+        match fit_all(&mut fdps, cases, total, tol, true, lambda, grow, slope, None, 20) {
             Ok(mut fit) => {
                 round += 1;
                 slope = fit.slope().or(slope);
@@ -1890,7 +1920,7 @@ fn slow_down(driver: &Driver, c: &Case, cost: StepCost, res: &Resolution, target
 
 /// Fits one `lambda` for all sections to their total time; `mix`: drives on either side of the
 /// target mixed to it ([`mix_to_time`]), else none.
-#[allow(clippy::too_many_arguments)] // the sections, their time, the search's tolerances, start and slope
+#[allow(clippy::too_many_arguments)] // the sections, their time, the search's tolerances, start, slope and floor
 fn fit_all<'a>(
     dps: &mut [Dp<'a>],
     cases: &[Case],
@@ -1900,6 +1930,7 @@ fn fit_all<'a>(
     start: f64,
     grow: f64,
     slope: Option<f64>,
+    floor: Option<f64>,
     max_iter: usize,
 ) -> Result<Fit<Vec<Solution>>> {
     use rayon::prelude::*;
@@ -1910,6 +1941,7 @@ fn fit_all<'a>(
         start,
         grow,
         slope,
+        floor,
         max_iter,
         |lam| {
             let sols: Vec<Solution> = dps.par_iter_mut().map(|dp| dp.solve(lam)).collect::<Result<_>>()?;
@@ -2239,7 +2271,7 @@ fn splice_to_time(m: Mix) -> Option<Vec<Path>> {
 
 #[cfg(test)]
 mod tests {
-    use super::{fit_lambda, lower_hull, reach, step_time, Alike, Dp, Fit, Kept, Multiples, StepCost, ALIKE_COSTS, NO_CELL};
+    use super::{fit_lambda, lower_hull, reach, step_time, toward_floor, Alike, Dp, Fit, Kept, Multiples, StepCost, ALIKE_COSTS, NO_CELL};
     use crate::planner::line::{Line, SectionGrid};
     use crate::planner::section::Driver;
     use crate::spec::track::{TrackRow, TrackSpec};
@@ -2326,6 +2358,7 @@ mod tests {
             1.0,
             1.25,
             slope,
+            None,
             20,
             |l| {
                 xs.push(l.ln());
@@ -2378,6 +2411,7 @@ mod tests {
             1.0,
             4.0,
             None,
+            None,
             20,
             |l| {
                 evals += 1;
@@ -2392,6 +2426,42 @@ mod tests {
         assert_eq!(offered, vec![(10.0, -10.0)]);
         assert!(fit.mixed.is_some());
         assert_eq!(evals, 2);
+    }
+
+    /// A search for 200 s of a time that falls toward 100 s as the price's -0.7th power (300 s
+    /// above it at a price of 1, as the coarse level's times at high prices), within 0.1 s from a
+    /// price 50 times too high: the number of evaluations, with and without the floor.
+    fn evaluations_toward(floor: Option<f64>) -> usize {
+        let mut evals = 0;
+        let fit = fit_lambda(
+            200.0,
+            0.1,
+            50.0 * 3f64.powf(1.0 / 0.7),
+            4.0,
+            None,
+            floor,
+            20,
+            |l| {
+                evals += 1;
+                Ok((100.0 + 300.0 * l.powf(-0.7), l))
+            },
+            |_| None,
+        )
+        .expect("the search");
+        let (err, _, _) = fit.closest().expect("a drive");
+        assert!(err.abs() <= 0.1, "{err} s");
+        evals
+    }
+
+    #[test]
+    fn a_time_falling_toward_its_floor_is_fitted_in_its_logarithm() {
+        assert!((toward_floor(150.0, 200.0, 100.0) - 0.5f64.ln()).abs() < 1e-12);
+        // a time at or below the floor: far early, but finite
+        assert!(toward_floor(99.0, 200.0, 100.0) < -20.0 && toward_floor(99.0, 200.0, 100.0).is_finite());
+        // the power law is a straight line in the logarithms: bracketed in four, then hit at once
+        let (with, without) = (evaluations_toward(Some(100.0)), evaluations_toward(None));
+        assert_eq!(with, 5, "{with} evaluations with the floor");
+        assert!(without > with + 1, "{without} evaluations without the floor");
     }
 
     #[test]
