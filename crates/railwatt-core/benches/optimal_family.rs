@@ -38,21 +38,7 @@ impl Rng {
 }
 
 fn row(stop: Option<&str>, km: f64, limit: f64, height: f64, neutral: bool) -> TrackRow {
-    TrackRow {
-        stop: stop.map(str::to_string),
-        distance_km: km,
-        speed_limit_kmh: limit,
-        height_m: Some(height),
-        travel_time_s: None,
-        stopping_time_min: None,
-        arrival_s: None,
-        departure_s: None,
-        curve_radius_m: None,
-        tunnel: false,
-        neutral_section: neutral,
-        electrified: None,
-        receptivity_kw: None,
-    }
+    TrackRow { stop: stop.map(str::to_string), distance_km: km, speed_limit_kmh: limit, height_m: Some(height), neutral_section: neutral, ..Default::default() }
 }
 
 /// A random section of `km` kilometres: gradient stretches of 0.3-4 km up to `grade` per mille,
