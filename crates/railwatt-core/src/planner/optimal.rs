@@ -1352,7 +1352,8 @@ impl<'a> Dp<'a> {
 
 /// The lesser of `a` and `b`, `a` where `b` is NaN (as `a.min(b)` where `a` is not NaN), by one
 /// comparison: the backward pass's minima are chains of these, and `f64::min`'s handling of a NaN
-/// on either side lengthens each link (the pass took a third longer with it).
+/// on either side lengthens each link (with it, and the pass's two chains as they are, the pass
+/// took 13-20 % longer at the wheel; the two chains in place of one gave about as much again).
 #[inline]
 fn least(a: f64, b: f64) -> f64 {
     if b < a {
@@ -2457,7 +2458,8 @@ mod tests {
     fn a_time_falling_toward_its_floor_is_fitted_in_its_logarithm() {
         assert!((toward_floor(150.0, 200.0, 100.0) - 0.5f64.ln()).abs() < 1e-12);
         // a time at or below the floor: far early, but finite
-        assert!(toward_floor(99.0, 200.0, 100.0) < -20.0 && toward_floor(99.0, 200.0, 100.0).is_finite());
+        let below = toward_floor(99.0, 200.0, 100.0);
+        assert!(below < -20.0 && below.is_finite(), "{below}");
         // the power law is a straight line in the logarithms: bracketed in four, then hit at once
         let (with, without) = (evaluations_toward(Some(100.0)), evaluations_toward(None));
         assert_eq!(with, 5, "{with} evaluations with the floor");
