@@ -2272,7 +2272,7 @@ fn splice_to_time(m: Mix) -> Option<Vec<Path>> {
 
 #[cfg(test)]
 mod tests {
-    use super::{fit_lambda, lower_hull, reach, step_time, toward_floor, Alike, Dp, Fit, Kept, Multiples, StepCost, ALIKE_COSTS, NO_CELL};
+    use super::{band, fit_lambda, lower_hull, reach, step_time, toward_floor, Alike, Dp, Fit, Kept, Multiples, StepCost, ALIKE_COSTS, NO_CELL};
     use crate::planner::line::{Line, SectionGrid};
     use crate::planner::section::Driver;
     use crate::spec::track::{TrackRow, TrackSpec};
@@ -2302,12 +2302,18 @@ mod tests {
         let grid = SectionGrid::new(&line, &veh, 1234.5, 5678.9, 5.0);
         let driver = Driver { veh: &veh, a_max: 1.0, b: 0.6, remotor_fraction: 0.9, p_max_unelectrified: f64::INFINITY };
         let u = driver.all_out(&grid).1.v;
-        // a band of +-1 m/s around 25 m/s under the all-out speeds, the ends at rest
-        let n = u.len();
-        let lo: Vec<f64> = (0..n).map(|k| if k == 0 || k + 1 == n { 0.0 } else { (24.0f64).min(u[k]) }).collect();
-        let hi: Vec<f64> = (0..n).map(|k| if k == 0 || k + 1 == n { 0.0 } else { (26.0f64).min(u[k]) }).collect();
+        // a band of +-1 m/s around a speed that rises and falls by 2 m/s about 25 m/s, under the
+        // all-out speeds, the ends at rest: its edges move from point to point
+        let center: Vec<f64> = grid.s.iter().map(|s| 25.0 + 2.0 * (s / 400.0).sin()).collect();
+        let (lo, hi) = band(&u, &center, 1.0);
         let dp = Dp::new(&driver, &grid, &u, StepCost::Wheel, &lo, &hi, 0.05);
         let (mut shared, mut states) = (0, 0);
+        // a transition as (end state, weight, energy, time), one that ends at the upper state of a
+        // cell as one at that state: where a speed on a state falls depends on the rounding of its
+        // distance from the point's first multiple, which moves with the band (both give the same
+        // cost-to-go); in order, since the split into ends on and between states moves with it
+        let same = |(j, w, e, dt): (u32, f32, f32, f32)| if w >= 1.0 { (j + 1, 0.0, e, dt) } else { (j, w, e, dt) };
+        let order = |a: &(u32, f32, f32, f32), b: &(u32, f32, f32, f32)| (a.0, a.1, a.3).partial_cmp(&(b.0, b.1, b.3)).expect("no NaN");
         for c in &dp.chunks {
             for k in c.k0..c.k1 {
                 let ds = grid.s[k + 1] - grid.s[k];
@@ -2315,28 +2321,24 @@ mod tests {
                     let span = c.spans[s - c.s0];
                     states += 1;
                     shared += (span.shift != 0 && c.spans.iter().filter(|x| x.first == span.first).count() > 1) as usize;
-                    // what the table holds for state s: (end state, weight, energy, time)
-                    let held: Vec<(u32, f32, f32, f32)> =
-                        c.table[span.first as usize..span.end as usize].iter().map(|t| (t.j.wrapping_add(span.shift), t.w, t.e, t.dt)).collect();
+                    // what the table holds for state s
+                    let mut held: Vec<(u32, f32, f32, f32)> =
+                        c.table[span.first as usize..span.end as usize].iter().map(|t| same((t.j.wrapping_add(span.shift), t.w, t.e, t.dt))).collect();
+                    held.sort_by(order);
                     // the same priced afresh on this step, with its own length
                     let v0 = dp.speed[s];
                     let r = reach(&driver, &grid, &u, k, v0);
                     let within = r.accelerations(v0, ds);
-                    let (mut on, mut between) = (Vec::new(), Vec::new());
+                    let mut fresh = Vec::new();
                     dp.transitions(k, v0, r, dp.ed(k, v0, &r), |v1, at| {
                         let Some((j, w)) = at.map(|j| (j, 0.0)).or_else(|| dp.locate(k + 1, v1)) else { return };
                         let dt = step_time(ds, v0, v1);
                         let (e, _) = dp.cost.relaxed_energy(&veh, &grid, k, v0, v1, ds, dt, within);
-                        let t = (j as u32, w as f32, e as f32, dt as f32);
-                        if t.1 > 0.0 {
-                            between.push(t)
-                        } else {
-                            on.push(t)
-                        }
+                        fresh.push(same((j as u32, w as f32, e as f32, dt as f32)));
                     });
-                    on.append(&mut between);
-                    assert_eq!(held.len(), on.len(), "point {k}, state {s} at {v0} m/s");
-                    for (h, f) in held.iter().zip(&on) {
+                    fresh.sort_by(order);
+                    assert_eq!(held.len(), fresh.len(), "point {k}, state {s} at {v0} m/s");
+                    for (h, f) in held.iter().zip(&fresh) {
                         assert_eq!((h.0, h.1), (f.0, f.1), "point {k}, state {s} at {v0} m/s");
                         let close = |a: f32, b: f32| (a - b).abs() <= 1e-6 * b.abs().max(1.0);
                         assert!(close(h.2, f.2) && close(h.3, f.3), "point {k}, state {s}: {h:?} against {f:?}");
@@ -2344,8 +2346,9 @@ mod tests {
                 }
             }
         }
-        // most states share their transitions with a state of another point
-        assert!(shared > states / 2, "{shared} of {states} states share their transitions");
+        // most states share their transitions with a state of another point (77 %: those near
+        // the moving edges do not, since the edges clip their transitions differently at each)
+        assert!(shared > states * 2 / 3, "{shared} of {states} states share their transitions");
     }
 
     /// A search of a time that falls linearly in `ln lambda` (100 s at a price of 1, 200 s less
