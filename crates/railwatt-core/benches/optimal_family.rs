@@ -3,8 +3,9 @@
 //! 3-40 %) at the wheel, every fourth of them also with the pantograph objective, a pathological
 //! climb and the library lines (these for both objectives). Prints, per objective and length
 //! class, the median and worst planning time, the miss of the scheduled time and the energy gap
-//! between the planner's grid and its halving; on some short sections also the gap to the tests'
-//! plain reference DP.
+//! between the planner's grid and its halving, and between its speed states and states placed
+//! elsewhere at nearly the same resolution (the DP's own noise); on some short sections also the
+//! gap to the tests' plain reference DP.
 //!
 //! `cargo bench --bench optimal_family` runs it all; under `cargo test` it plans three sections.
 //! Environment: `FAMILY_ONLY=i` plans random section `i` alone, `FAMILY_NO_REFERENCE=1` skips the
@@ -92,8 +93,17 @@ struct Measured {
     ms: f64,
     miss_s: f64,
     halving: Option<f64>,
+    /// The gap to the plan whose speed states lie elsewhere ([`SHIFTED_STEP`]).
+    shifted: Option<f64>,
     reference: Option<f64>,
 }
+
+/// The speed step of the plan that measures the DP's own noise, as a multiple of the planner's:
+/// 1 % longer, its states fall elsewhere between the band's edges (a whole step apart at 5 m/s,
+/// at every phase above) at nearly the same resolution. The gap between the two plans is then the
+/// noise of where the states lie, not of how fine they are: the halving's gap means as much as
+/// this one is small (at most 0.006 % over the family when it was added).
+const SHIFTED_STEP: f64 = 1.01;
 
 impl Measured {
     fn gap(&self, x: f64) -> String {
@@ -147,6 +157,11 @@ fn measure(veh: &Vehicle, k0: &TrackSpec, margin: f64, halve: bool, reference: b
         let fine = plan_with(veh, &k, &PlanOptions { max_step_m: 2.5, speed_step_mps: 0.025, ..opts.clone() }, chain, None).expect("the halved grid plans");
         gap(at_time(veh, chain, &p, fine.sections[0].achieved_s), energy(veh, chain, &fine))
     });
+    let shifted = halve.then(|| {
+        let other = PlanOptions { speed_step_mps: SHIFTED_STEP * opts.speed_step_mps, ..opts.clone() };
+        let other = plan_with(veh, &k, &other, chain, None).expect("the shifted states plan");
+        gap(at_time(veh, chain, &p, other.sections[0].achieved_s), energy(veh, chain, &other))
+    });
     let reference = reference.then(|| {
         let (tr, er) = match chain {
             None => reference_dp::reference(veh, &k, 0.05, 24, 5.0),
@@ -156,7 +171,7 @@ fn measure(veh: &Vehicle, k0: &TrackSpec, margin: f64, halve: bool, reference: b
         gap(at_time(veh, chain, &p, tr), er)
     });
     let class = CLASSES.iter().position(|c| km <= c.0).unwrap_or(CLASSES.len() - 1);
-    Some(Measured { class, low_energy, ms, miss_s, halving, reference })
+    Some(Measured { class, low_energy, ms, miss_s, halving, shifted, reference })
 }
 
 fn median(mut x: Vec<f64>) -> f64 {
@@ -175,11 +190,12 @@ fn worst(x: &[f64]) -> f64 {
 /// One planned section, on standard error.
 fn report(i: usize, train: &str, km: f64, margin: f64, objective: &str, m: &Measured) {
     eprintln!(
-        "{i:3}: {train} {km:.1} km, margin {:.0} %, {objective}: {:.1} ms, miss {:.3} s{}{}",
+        "{i:3}: {train} {km:.1} km, margin {:.0} %, {objective}: {:.1} ms, miss {:.3} s{}{}{}",
         100.0 * margin,
         m.ms,
         m.miss_s,
         m.halving.map_or(String::new(), |h| format!(", halving {}", m.gap(h))),
+        m.shifted.map_or(String::new(), |h| format!(", shifted states {}", m.gap(h))),
         m.reference.map_or(String::new(), |r| format!(", reference {}", m.gap(r)))
     );
 }
@@ -187,8 +203,10 @@ fn report(i: usize, train: &str, km: f64, margin: f64, objective: &str, m: &Meas
 /// The family's figures per length class.
 fn table(title: &str, out: &[Measured]) {
     println!("{title}:");
-    println!("| class | sections | median ms | worst ms | worst time miss s | grid vs halving, % | reference, % | low-energy: halving, kWh | low-energy: reference, kWh |");
-    println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- |");
+    println!(
+        "| class | sections | median ms | worst ms | worst time miss s | grid vs halving, % | reference, % | low-energy: halving, kWh | low-energy: reference, kWh | shifted states, % | low-energy: shifted, kWh |"
+    );
+    println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
     for (c, (_, name)) in CLASSES.iter().enumerate() {
         let m: Vec<&Measured> = out.iter().filter(|m| m.class == c).collect();
         let ms: Vec<f64> = m.iter().map(|m| m.ms).collect();
@@ -198,7 +216,7 @@ fn table(title: &str, out: &[Measured]) {
         };
         let opt = |x: &[f64], digits: usize| if x.is_empty() { "-".to_string() } else { format!("{:+.*} ({})", digits, worst(x), x.len()) };
         println!(
-            "| {name} | {} | {:.1} | {:.1} | {:.3} | {} | {} | {} | {} |",
+            "| {name} | {} | {:.1} | {:.1} | {:.3} | {} | {} | {} | {} | {} | {} |",
             m.len(),
             median(ms.clone()),
             worst(&ms),
@@ -206,7 +224,9 @@ fn table(title: &str, out: &[Measured]) {
             opt(&pick(false, |m| m.halving, 100.0), 3),
             opt(&pick(false, |m| m.reference, 100.0), 3),
             opt(&pick(true, |m| m.halving, 1.0), 5),
-            opt(&pick(true, |m| m.reference, 1.0), 5)
+            opt(&pick(true, |m| m.reference, 1.0), 5),
+            opt(&pick(false, |m| m.shifted, 100.0), 3),
+            opt(&pick(true, |m| m.shifted, 1.0), 5)
         );
     }
 }
@@ -272,10 +292,11 @@ fn main() {
     let quick = measure(&pv, &pk, 0.20, false, false, None).is_some_and(|m| m.ms < 2000.0);
     if let Some(m) = measure(&pv, &pk, 0.20, quick, quick && with_reference, None) {
         println!(
-            "pathological climb: {:.1} ms, time miss {:.3} s, grid vs halving {}, reference {}",
+            "pathological climb: {:.1} ms, time miss {:.3} s, grid vs halving {}, shifted states {}, reference {}",
             m.ms,
             m.miss_s,
             m.halving.map_or("-".into(), |h| m.gap(h)),
+            m.shifted.map_or("-".into(), |h| m.gap(h)),
             m.reference.map_or("-".into(), |r| m.gap(r))
         );
     }
