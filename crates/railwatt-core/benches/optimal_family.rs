@@ -99,13 +99,19 @@ struct Measured {
 }
 
 /// The speed step of the plan that measures the DP's own noise, as a multiple of the planner's:
-/// 1 % longer, its states fall elsewhere between the band's edges (a whole step apart at 5 m/s,
-/// at every phase above) at nearly the same resolution. The gap between the two plans is then the
+/// 1 % longer, its states fall elsewhere between the band's edges (they drift against the
+/// planner's by a whole step every 5 m/s, so every offset occurs) at nearly the same resolution.
+/// The band's edges stay where they are. The gap between the two plans is then the
 /// noise of where the states lie, not of how fine they are: the halving's gap means as much as
 /// this one is small (at most 0.006 % over the family when it was added).
 const SHIFTED_STEP: f64 = 1.01;
 
 impl Measured {
+    /// `, name gap` where there is a gap, else nothing.
+    fn part(&self, name: &str, x: Option<f64>) -> String {
+        x.map_or(String::new(), |x| format!(", {name} {}", self.gap(x)))
+    }
+
     fn gap(&self, x: f64) -> String {
         if self.low_energy {
             format!("{x:+.5} kWh")
@@ -153,15 +159,13 @@ fn measure(veh: &Vehicle, k0: &TrackSpec, margin: f64, halve: bool, reference: b
     let low_energy = energy(veh, chain, &p) < 0.05 * energy(veh, chain, &a);
     // the gap to another energy: relative, or in kWh for a low-energy section
     let gap = |e: f64, other: f64| if low_energy { (e - other) / 3.6e6 } else { e / other - 1.0 };
-    let halving = halve.then(|| {
-        let fine = plan_with(veh, &k, &PlanOptions { max_step_m: 2.5, speed_step_mps: 0.025, ..opts.clone() }, chain, None).expect("the halved grid plans");
-        gap(at_time(veh, chain, &p, fine.sections[0].achieved_s), energy(veh, chain, &fine))
-    });
-    let shifted = halve.then(|| {
-        let other = PlanOptions { speed_step_mps: SHIFTED_STEP * opts.speed_step_mps, ..opts.clone() };
-        let other = plan_with(veh, &k, &other, chain, None).expect("the shifted states plan");
-        gap(at_time(veh, chain, &p, other.sections[0].achieved_s), energy(veh, chain, &other))
-    });
+    // the gap to the plan with other options, at its running time
+    let gap_to = |other: PlanOptions| {
+        let q = plan_with(veh, &k, &other, chain, None).unwrap_or_else(|e| panic!("{}, {other:?}: {e}", k.name));
+        gap(at_time(veh, chain, &p, q.sections[0].achieved_s), energy(veh, chain, &q))
+    };
+    let halving = halve.then(|| gap_to(PlanOptions { max_step_m: 2.5, speed_step_mps: 0.025, ..opts.clone() }));
+    let shifted = halve.then(|| gap_to(PlanOptions { speed_step_mps: SHIFTED_STEP * opts.speed_step_mps, ..opts.clone() }));
     let reference = reference.then(|| {
         let (tr, er) = match chain {
             None => reference_dp::reference(veh, &k, 0.05, 24, 5.0),
@@ -194,9 +198,9 @@ fn report(i: usize, train: &str, km: f64, margin: f64, objective: &str, m: &Meas
         100.0 * margin,
         m.ms,
         m.miss_s,
-        m.halving.map_or(String::new(), |h| format!(", halving {}", m.gap(h))),
-        m.shifted.map_or(String::new(), |h| format!(", shifted states {}", m.gap(h))),
-        m.reference.map_or(String::new(), |r| format!(", reference {}", m.gap(r)))
+        m.part("halving", m.halving),
+        m.part("shifted states", m.shifted),
+        m.part("reference", m.reference)
     );
 }
 
