@@ -112,6 +112,11 @@ impl Measured {
         x.map_or(String::new(), |x| format!(", {name} {}", self.gap(x)))
     }
 
+    /// The gap, or `-` where there is none.
+    fn shown(&self, x: Option<f64>) -> String {
+        x.map_or("-".into(), |x| self.gap(x))
+    }
+
     fn gap(&self, x: f64) -> String {
         if self.low_energy {
             format!("{x:+.5} kWh")
@@ -164,7 +169,7 @@ fn measure(veh: &Vehicle, k0: &TrackSpec, margin: f64, halve: bool, reference: b
         let q = plan_with(veh, &k, &other, chain, None).unwrap_or_else(|e| panic!("{}, {other:?}: {e}", k.name));
         gap(at_time(veh, chain, &p, q.sections[0].achieved_s), energy(veh, chain, &q))
     };
-    let halving = halve.then(|| gap_to(PlanOptions { max_step_m: 2.5, speed_step_mps: 0.025, ..opts.clone() }));
+    let halving = halve.then(|| gap_to(PlanOptions { max_step_m: opts.max_step_m / 2.0, speed_step_mps: opts.speed_step_mps / 2.0, ..opts.clone() }));
     let shifted = halve.then(|| gap_to(PlanOptions { speed_step_mps: SHIFTED_STEP * opts.speed_step_mps, ..opts.clone() }));
     let reference = reference.then(|| {
         let (tr, er) = match chain {
@@ -299,9 +304,9 @@ fn main() {
             "pathological climb: {:.1} ms, time miss {:.3} s, grid vs halving {}, shifted states {}, reference {}",
             m.ms,
             m.miss_s,
-            m.halving.map_or("-".into(), |h| m.gap(h)),
-            m.shifted.map_or("-".into(), |h| m.gap(h)),
-            m.reference.map_or("-".into(), |r| m.gap(r))
+            m.shown(m.halving),
+            m.shown(m.shifted),
+            m.shown(m.reference)
         );
     }
     if !full {
